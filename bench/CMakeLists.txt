@@ -1,0 +1,5 @@
+find_package(benchmark REQUIRED)
+file(GLOB COXSWAIN_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(coxswain_bench ${COXSWAIN_BENCH_SOURCES})
+target_link_libraries(coxswain_bench PRIVATE coxswain benchmark::benchmark coxswain_warnings)
+target_compile_definitions(coxswain_bench PRIVATE COXSWAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

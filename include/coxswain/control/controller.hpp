@@ -1,0 +1,80 @@
+#pragma once
+// The interface every path-following controller implements. A controller is built from what an
+// onboard computer has: the path, the nominal model, its actuator limits and its control period.
+// update() then sees only measurements. Nothing of the simulated truth (disturbance, model
+// deviation, sideslip) is reachable from here.
+#include <span>
+#include <string>
+#include <vector>
+
+#include "coxswain/core/types.hpp"
+#include "coxswain/path/path.hpp"
+#include "coxswain/vessel/vessel_model.hpp"
+
+namespace coxswain {
+
+/// Everything a controller may know besides the measurements.
+struct ControllerContext {
+  Path path = StraightLine{};
+  VesselParams nominal;   // the nominal model M, C(v), D (not the deviated truth)
+  ActuatorLimits limits;  // its own actuators' limits (eq. 6)
+  double control_period = 0.01;  // h (s): internal states are integrated once per period
+  double u_d = 1.0;              // desired surge speed (m/s); constant, so u_d_dot = 0 (errata)
+};
+
+/// Guidance quantities every controller reports, so that metrics compare like with like.
+struct GuidanceOutput {
+  double theta = 0.0;  // path variable
+  double x_e = 0.0;    // along-track error (m), eq. (10)
+  double y_e = 0.0;    // cross-track error (m), eq. (10)
+  double psi_d = 0.0;  // desired heading (rad), wrapped to (-pi, pi]
+};
+
+class Controller {
+ public:
+  explicit Controller(ControllerContext ctx) : ctx_(std::move(ctx)) {}
+  virtual ~Controller() = default;
+  Controller(const Controller&) = delete;
+  Controller& operator=(const Controller&) = delete;
+
+  /// Type name as scenarios spell it ("aftc", "annc", "los-pid").
+  virtual const char* type() const = 0;
+  /// Sets every internal state from the first measurement (t = m.t).
+  virtual void reset(const Measurement& m) = 0;
+  /// One control period: the commanded (unsaturated) input for measurement m. The only virtual
+  /// call of the closed loop. Implementations must not allocate.
+  virtual Wrench update(const Measurement& m) = 0;
+
+  const GuidanceOutput& guidance() const { return guidance_; }
+  /// Names and current values of the controller's own signals (estimates, internal states),
+  /// fixed after construction; recorded as CSV columns.
+  const std::vector<std::string>& signal_names() const { return signal_names_; }
+  std::span<const double> signal_values() const { return signal_values_; }
+  /// True when the last update saw a non-finite measurement and returned the safe command.
+  bool fault() const { return fault_; }
+  const ControllerContext& context() const { return ctx_; }
+
+ protected:
+  /// Declares the controller's signals; returns the index of the first.
+  void declare_signals(std::initializer_list<const char*> names) {
+    for (const char* n : names) signal_names_.emplace_back(n);
+    signal_values_.assign(signal_names_.size(), 0.0);
+  }
+  double* signals() { return signal_values_.data(); }
+  /// Handles a non-finite measurement: raises the fault flag and returns true, in which case the
+  /// caller returns safe_command() without touching its states.
+  bool reject_nonfinite(const Measurement& m);
+  /// The documented safe command: zero thrust and zero yaw moment, clamped into the limits (for
+  /// asymmetric limits that exclude 0, the limit nearest to 0).
+  Wrench safe_command() const;
+
+  ControllerContext ctx_;
+  GuidanceOutput guidance_;
+  bool fault_ = false;
+
+ private:
+  std::vector<std::string> signal_names_;
+  std::vector<double> signal_values_;
+};
+
+}  // namespace coxswain

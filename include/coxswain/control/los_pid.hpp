@@ -1,0 +1,40 @@
+#pragma once
+// The industry baseline: LOS guidance with a fixed look-ahead distance, a PID heading autopilot
+// and a PI surge-speed loop, both with anti-windup by conditional integration. Its gains come
+// from pole placement on the nominal model (docs/controllers.md), so it scales to any vessel.
+#include "coxswain/control/controller.hpp"
+#include "coxswain/guidance/path_frame.hpp"
+
+namespace coxswain {
+
+struct LosPidParams {
+  double lookahead = 10.0;  // Delta (m), > 0
+  double k_s = 10.0;        // along-track gain of the path-variable law (1/s), eq. (19), >= 0
+  double omega_psi = 1.0;   // heading loop natural frequency (rad/s), > 0
+  double zeta_psi = 1.0;    // heading loop damping ratio, > 0
+  double integral_psi = 0.1;  // integral corner as a fraction of omega_psi, >= 0
+  double omega_u = 1.0;     // surge loop bandwidth (rad/s), > 0
+  double integral_u = 0.2;  // integral corner as a fraction of omega_u, >= 0
+};
+
+class LosPidController final : public Controller {
+ public:
+  LosPidController(ControllerContext ctx, LosPidParams params);
+  const char* type() const override { return "los-pid"; }
+  void reset(const Measurement& m) override;
+  Wrench update(const Measurement& m) override;
+
+  struct Gains {
+    double kp_psi, ki_psi, kd_psi, kp_u, ki_u;
+  };
+  const Gains& gains() const { return gains_; }
+
+ private:
+  LosPidParams params_;
+  Gains gains_{};
+  double theta_ = 0.0;
+  double int_psi_ = 0.0;  // integral of the heading error (rad s)
+  double int_u_ = 0.0;    // integral of the surge error (m)
+};
+
+}  // namespace coxswain

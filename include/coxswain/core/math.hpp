@@ -1,0 +1,44 @@
+#pragma once
+#include <cmath>
+#include <numbers>
+
+namespace coxswain {
+
+inline constexpr double kPi = std::numbers::pi;
+inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+/// Wraps an angle to (-pi, pi].
+inline double wrap_to_pi(double a) {
+  if (a > -kPi && a <= kPi) return a;  // fast path: no fmod in the common case
+  a = std::fmod(a + kPi, kTwoPi);
+  if (a <= 0.0) a += kTwoPi;
+  return a - kPi;
+}
+
+/// Returns the angle equal to `a` modulo 2*pi that lies closest to `reference`:
+/// removes the 2*pi jumps of an angle sequence (errata: unwrap psi_d before the TD).
+inline double unwrap_near(double a, double reference) { return reference + wrap_to_pi(a - reference); }
+
+/// sign(x) with sign(0) = 0, as used in eqs. (28)-(29), (53).
+inline double sign(double x) { return static_cast<double>((x > 0.0) - (x < 0.0)); }
+
+/// |x|^p sign(x), element of eq. (28).
+inline double sig_pow(double x, double p) { return sign(x) * std::pow(std::abs(x), p); }
+
+inline double clamp(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
+
+inline double square(double x) { return x * x; }
+
+/// (1 - cos x)/x, finite at 0 (removable singularity, errata on eq. (24)).
+inline double one_minus_cos_over_x(double x) {
+  if (std::abs(x) < 1e-4) return x * (0.5 - x * x / 24.0);
+  return (1.0 - std::cos(x)) / x;
+}
+
+/// sin(x)/x, finite at 0.
+inline double sinc(double x) {
+  if (std::abs(x) < 1e-4) return 1.0 - x * x / 6.0;
+  return std::sin(x) / x;
+}
+
+}  // namespace coxswain

@@ -1,0 +1,38 @@
+#pragma once
+// Parameter structs describe their fields once, through a visitor, so that the scenario loader,
+// the validator, `--set` and the documentation all read the same table:
+//
+//   template <class V> void visit_params(V& v, MyParams& p) {
+//     v.number("k_s", p.k_s, Range::positive(), "1/s", "along-track gain, eq. (19)");
+//     v.flag("use_fcdo", p.use_fcdo, "ablation: FCDO on/off");
+//   }
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace coxswain {
+
+/// An interval of admissible values; open or closed at each end.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = true, hi_open = true;
+
+  static Range any() { return {}; }
+  static Range positive() { return {0.0, INFINITY, true, true}; }   // (0, inf)
+  static Range nonnegative() { return {0.0, INFINITY, false, true}; }  // [0, inf)
+  static Range closed(double a, double b) { return {a, b, false, false}; }
+  static Range open(double a, double b) { return {a, b, true, true}; }
+  static Range above(double a) { return {a, INFINITY, true, true}; }   // (a, inf)
+
+  bool contains(double x) const {
+    if (!std::isfinite(x)) return false;
+    const bool lo_ok = lo_open ? x > lo : x >= lo;
+    const bool hi_ok = hi_open ? x < hi : x <= hi;
+    return lo_ok && hi_ok;
+  }
+  /// "a number > 0", "a number in [0, 1]", ...
+  std::string describe() const;
+};
+
+}  // namespace coxswain

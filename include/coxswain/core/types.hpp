@@ -1,0 +1,43 @@
+#pragma once
+// Small value types shared by every room. SI units, radians, NED frame
+// (x north, y east, psi from north, clockwise positive), as eqs. (1)-(3).
+
+namespace coxswain {
+
+/// Full 3-DOF state: pose eta = [x, y, psi] (m, m, rad) and body velocity nu = [u, v, r]
+/// (m/s, m/s, rad/s).
+struct VesselState {
+  double x = 0.0;
+  double y = 0.0;
+  double psi = 0.0;
+  double u = 0.0;
+  double v = 0.0;
+  double r = 0.0;
+};
+
+/// What a controller may see: the measured state at time t. Same fields as VesselState,
+/// kept as its own type so that no truth (disturbance, deviation, sideslip) can slip in.
+struct Measurement {
+  double t = 0.0;
+  double x = 0.0;
+  double y = 0.0;
+  double psi = 0.0;
+  double u = 0.0;
+  double v = 0.0;
+  double r = 0.0;
+};
+
+/// Control inputs of the underactuated vessel: surge force (N) and yaw moment (N m).
+struct Wrench {
+  double tau_u = 0.0;
+  double tau_r = 0.0;
+};
+
+/// Disturbance (or any generalized force) in the three body axes: N, N, N m.
+struct BodyForce {
+  double u = 0.0;
+  double v = 0.0;
+  double r = 0.0;
+};
+
+}  // namespace coxswain

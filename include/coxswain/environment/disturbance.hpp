@@ -1,0 +1,57 @@
+#pragma once
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <optional>
+#include <string_view>
+
+#include "coxswain/core/types.hpp"
+
+namespace coxswain {
+
+/// One term a sin(omega t + phase): amplitude in the axis' unit (N or N m), omega in rad/s,
+/// phase in rad. a cos(omega t) is the term with phase pi/2.
+struct SinusoidTerm {
+  double amplitude = 0.0;
+  double omega = 0.0;
+  double phase = 0.0;
+};
+
+/// A scalar disturbance signal b(t) = constant + sum_k a_k sin(omega_k t + phase_k); covers
+/// eqs. (94)-(95). Fixed capacity so that evaluating it never allocates.
+struct DisturbanceSignal {
+  static constexpr std::size_t kMaxTerms = 8;
+  double constant = 0.0;
+  std::array<SinusoidTerm, kMaxTerms> terms{};
+  std::size_t count = 0;
+
+  double operator()(double t) const {
+    double b = constant;
+    for (std::size_t k = 0; k < count; ++k)
+      b += terms[k].amplitude * std::sin(terms[k].omega * t + terms[k].phase);
+    return b;
+  }
+  /// Largest |b(t)| can be: |constant| + sum |a_k|.
+  double bound() const {
+    double b = std::abs(constant);
+    for (std::size_t k = 0; k < count; ++k) b += std::abs(terms[k].amplitude);
+    return b;
+  }
+  /// Appends a term; returns false when the capacity is full.
+  bool add(double amplitude, double omega, double phase) {
+    if (count == kMaxTerms) return false;
+    terms[count++] = {amplitude, omega, phase};
+    return true;
+  }
+};
+
+/// The disturbance b = [b_u, b_v, b_r] of eq. (4) acting in the body axes.
+struct Disturbance {
+  DisturbanceSignal u, v, r;
+  BodyForce operator()(double t) const { return {u(t), v(t), r(t)}; }
+};
+
+/// Presets: "none", "paper-weak" (eq. 94), "paper-strong" (eq. 95).
+std::optional<Disturbance> find_disturbance_preset(std::string_view name);
+
+}  // namespace coxswain

@@ -1,0 +1,55 @@
+#pragma once
+// Performance metrics, accumulated online once per control period so that they do not depend on
+// the recording decimation. Definitions in docs/metrics.md.
+#include <optional>
+
+#include "coxswain/core/types.hpp"
+#include "coxswain/vessel/vessel_model.hpp"
+
+namespace coxswain {
+
+struct Metrics {
+  double iea_xe = 0.0;   // integral of |x_e| dt (m s): the paper's IEA (Tables 1-4)
+  double iea_ye = 0.0;   // integral of |y_e| dt (m s)
+  double ise_ye = 0.0;   // integral of y_e^2 dt (m^2 s)
+  double itae_ye = 0.0;  // integral of t |y_e| dt (m s^2)
+  std::optional<double> settling_time_xe;  // time after which |x_e| stays below the band (s)
+  std::optional<double> settling_time_ye;  // time after which |y_e| stays below the band (s)
+  double overshoot_ye = 0.0;  // largest excursion of y_e past the path, opposite the start side (m)
+  double rms_ye_tail = 0.0;      // over the last 20 % of the run (m)
+  double max_abs_ye_tail = 0.0;  // (m)
+  double max_abs_tau_u = 0.0;    // applied (N)
+  double max_abs_tau_r = 0.0;    // applied (N m)
+  double saturated_fraction_tau_u = 0.0;  // share of periods with the command outside the limits
+  double saturated_fraction_tau_r = 0.0;
+  double tv_tau_u = 0.0;  // total variation sum |tau_u[k+1] - tau_u[k]| of the applied input (N)
+  double tv_tau_r = 0.0;  // (N m)
+};
+
+struct MetricsConfig {
+  double settling_band = 0.1;  // (m)
+  double tail_start = 0.0;     // time from which the tail statistics are taken (s)
+};
+
+/// Accumulates Metrics from one sample per control period (left Riemann sums with step h).
+class MetricsAccumulator {
+ public:
+  MetricsAccumulator(MetricsConfig cfg, double h) : cfg_(cfg), h_(h) {}
+  void add(double t, double x_e, double y_e, const Wrench& cmd, const Wrench& applied);
+  /// Finishes the tail and saturation statistics.
+  Metrics result() const;
+
+ private:
+  MetricsConfig cfg_;
+  double h_;
+  Metrics m_;
+  long samples_ = 0, tail_samples_ = 0, sat_u_ = 0, sat_r_ = 0;
+  double tail_sq_ = 0.0;
+  double y0_sign_ = 0.0;
+  bool have_prev_ = false;
+  Wrench prev_{};
+  double last_out_xe_ = -1.0, last_out_ye_ = -1.0;  // last time outside the band
+  double last_t_ = 0.0;
+};
+
+}  // namespace coxswain

@@ -1,0 +1,87 @@
+#pragma once
+// Parametric paths p(theta) with exact first and second derivatives, so that guidance gets
+// gamma_p (eq. 9) and its rate without finite differences. Paths are a closed set of types held
+// in a std::variant: evaluating one is a switch, not a virtual call.
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace coxswain {
+
+/// p(theta), p'(theta) = dp/dtheta and p''(theta), NED metres.
+struct PathPoint {
+  double x = 0.0, y = 0.0;
+  double dx = 0.0, dy = 0.0;
+  double ddx = 0.0, ddy = 0.0;
+};
+
+/// Straight line through (x0, y0) with course `heading` (rad from north); theta is arc length.
+struct StraightLine {
+  double x0 = 0.0, y0 = 0.0, heading = 0.0;
+  PathPoint eval(double theta) const;
+};
+
+/// The paper's curve family (Sec. 6.1.2): p(theta) = [A sin(theta/lambda) + theta, theta] + offset.
+/// theta is not arc length here: |p'| = sqrt((A/lambda cos(theta/lambda) + 1)^2 + 1).
+struct SineCurve {
+  double amplitude = 20.0;   // A (m)
+  double wavelength = 20.0;  // lambda (m per rad of the sine's argument)
+  double x0 = 0.0, y0 = 0.0;
+  PathPoint eval(double theta) const;
+};
+
+/// Circle of `radius` about (cx, cy), starting at bearing `start_angle` (rad from north, seen
+/// from the centre), traversed clockwise (seen from above, NED) or counter-clockwise;
+/// theta is arc length.
+struct CirclePath {
+  double cx = 0.0, cy = 0.0, radius = 50.0, start_angle = 0.0;
+  bool clockwise = true;
+  PathPoint eval(double theta) const;
+};
+
+/// Polyline through waypoints, corners rounded by circular fillets so that p' is continuous.
+/// theta is arc length; beyond both ends the first and last legs extend as straight lines.
+class PolylinePath {
+ public:
+  struct Waypoint {
+    double x, y;
+  };
+  /// Throws std::invalid_argument on fewer than two waypoints, repeated waypoints (a zero-length
+  /// leg), a reversal (a 180 degree turn) or corner_radius < 0.
+  PolylinePath(std::vector<Waypoint> waypoints, double corner_radius);
+  PathPoint eval(double theta) const;
+  double length() const { return total_length_; }
+  const std::vector<Waypoint>& waypoints() const { return waypoints_; }
+  double corner_radius() const { return corner_radius_; }
+
+ private:
+  struct Segment {
+    double s0;      // arc length at the segment start
+    double x, y;    // start point
+    double hx, hy;  // unit tangent at the start
+    double kappa;   // signed curvature: 0 for a line, +-1/R for a fillet (+ turns clockwise)
+  };
+  std::vector<Waypoint> waypoints_;
+  double corner_radius_;
+  std::vector<Segment> segments_;
+  double total_length_ = 0.0;
+};
+
+using Path = std::variant<StraightLine, SineCurve, CirclePath, PolylinePath>;
+
+/// Evaluates any path.
+PathPoint evaluate(const Path& path, double theta);
+
+/// Name of the path type as the scenario file spells it.
+const char* path_type_name(const Path& path);
+
+/// theta in [lo, hi] of the point nearest to (x, y): a coarse scan, then Newton steps on the
+/// squared distance. Used once, to start the path variable from the initial position.
+double nearest_theta(const Path& path, double x, double y, double lo, double hi);
+
+/// The starting path variable for a vessel at (x, y): the nearest point over a search range that
+/// suits the path type (the whole polyline, one lap of a circle, a window around the vessel for
+/// unbounded curves).
+double initial_theta(const Path& path, double x, double y);
+
+}  // namespace coxswain

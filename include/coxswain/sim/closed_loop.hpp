@@ -1,0 +1,72 @@
+#pragma once
+// One closed-loop simulation: measurement -> controller -> saturation -> plant over h.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "coxswain/control/controller.hpp"
+#include "coxswain/metrics/metrics.hpp"
+#include "coxswain/sim/integrator.hpp"
+#include "coxswain/sim/recorder.hpp"
+
+namespace coxswain {
+
+/// Limits beyond which a run counts as diverged (besides any non-finite state).
+struct DivergenceBounds {
+  double max_position = 1e6;  // |x|, |y| (m)
+  double max_speed = 50.0;    // |u|, |v| (m/s)
+  double max_yaw_rate = 20.0; // |r| (rad/s)
+};
+
+struct LoopConfig {
+  double duration = 200.0;       // (s)
+  double control_period = 0.01;  // h (s)
+  int substeps = 1;              // plant steps per control period
+  IntegratorMethod integrator = IntegratorMethod::rk4;
+  int record_every = 1;          // record every k-th control period
+  DivergenceBounds bounds;
+  MetricsConfig metrics;
+  /// Number of control periods, round(duration / h).
+  long periods() const;
+};
+
+/// Optional observer of the run that sees truth and controller alike (e.g. the Lyapunov monitor
+/// of docs/equations.md). Called once per control period after the controller update.
+class RunMonitor {
+ public:
+  virtual ~RunMonitor() = default;
+  virtual const char* column_name() const = 0;
+  virtual double evaluate(double t, const VesselState& truth, const Controller& controller,
+                          const PlantTruth& plant) = 0;
+};
+
+enum class RunStatus { ok, diverged };
+
+struct MonitorSummary {
+  double initial = 0.0, max = 0.0, final = 0.0, max_last_half = 0.0;
+  bool finite = true;
+};
+
+struct RunResult {
+  RunStatus status = RunStatus::ok;
+  std::string reason;       // why it diverged
+  double t_end = 0.0;       // time of the last completed period (s)
+  VesselState final_state;  // last finite state
+  Metrics metrics;
+  long fault_periods = 0;   // periods in which the controller raised its fault flag
+  std::optional<MonitorSummary> monitor;
+};
+
+/// Columns recorded before the controller's own signals (docs/outputs.md).
+const std::vector<std::string>& base_columns();
+
+/// Builds the recorder columns for a controller (and monitor) and the row capacity for a run.
+std::vector<std::string> record_columns(const Controller& c, const RunMonitor* monitor);
+std::size_t record_capacity(const LoopConfig& cfg);
+
+/// Runs the loop from `initial` at t = 0. The recorder must have been built with
+/// record_columns(controller, monitor). Allocates nothing after set-up.
+RunResult simulate(const LoopConfig& cfg, const PlantTruth& truth, const VesselState& initial,
+                   Controller& controller, Recorder* recorder, RunMonitor* monitor = nullptr);
+
+}  // namespace coxswain

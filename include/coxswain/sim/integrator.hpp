@@ -1,0 +1,56 @@
+#pragma once
+// Fixed-step integration of the plant with the applied input held over the step (zero-order hold,
+// as a digital controller drives its actuators).
+#include "coxswain/core/types.hpp"
+#include "coxswain/environment/disturbance.hpp"
+#include "coxswain/vessel/vessel_model.hpp"
+
+namespace coxswain {
+
+enum class IntegratorMethod { rk4, euler };
+
+/// The truth side of a simulation: what the controller never sees.
+struct PlantTruth {
+  VesselParams params;        // true nominal parameters
+  ModelDeviation deviation;   // f_bar = (1 + k) f, Remark 1
+  ActuatorLimits limits;      // true actuator limits, eq. (6)
+  Disturbance disturbance;    // b(t), eqs. (94)-(95)
+};
+
+inline VesselState axpy(const VesselState& s, double a, const VesselState& d) {
+  return {s.x + a * d.x, s.y + a * d.y, s.psi + a * d.psi,
+          s.u + a * d.u, s.v + a * d.v, s.r + a * d.r};
+}
+
+/// Generic classical RK4 step of size dt for a right-hand side f(t, s).
+template <class F>
+inline VesselState rk4_step(F&& f, double t, const VesselState& s, double dt) {
+  const VesselState k1 = f(t, s);
+  const VesselState k2 = f(t + 0.5 * dt, axpy(s, 0.5 * dt, k1));
+  const VesselState k3 = f(t + 0.5 * dt, axpy(s, 0.5 * dt, k2));
+  const VesselState k4 = f(t + dt, axpy(s, dt, k3));
+  const double w = dt / 6.0;
+  return {s.x + w * (k1.x + 2.0 * (k2.x + k3.x) + k4.x),
+          s.y + w * (k1.y + 2.0 * (k2.y + k3.y) + k4.y),
+          s.psi + w * (k1.psi + 2.0 * (k2.psi + k3.psi) + k4.psi),
+          s.u + w * (k1.u + 2.0 * (k2.u + k3.u) + k4.u),
+          s.v + w * (k1.v + 2.0 * (k2.v + k3.v) + k4.v),
+          s.r + w * (k1.r + 2.0 * (k2.r + k3.r) + k4.r)};
+}
+
+/// Advances the plant from t over h in `substeps` equal steps holding the applied input `tau`.
+inline VesselState integrate_plant(const PlantTruth& truth, IntegratorMethod method, int substeps,
+                                   double t, const VesselState& s0, const Wrench& tau, double h) {
+  auto rhs = [&](double tt, const VesselState& s) {
+    return state_derivative(truth.params, truth.deviation, s, tau, truth.disturbance(tt));
+  };
+  const double dt = h / substeps;
+  VesselState s = s0;
+  for (int i = 0; i < substeps; ++i) {
+    const double ti = t + i * dt;
+    s = method == IntegratorMethod::rk4 ? rk4_step(rhs, ti, s, dt) : axpy(s, dt, rhs(ti, s));
+  }
+  return s;
+}
+
+}  // namespace coxswain

@@ -1,0 +1,56 @@
+#include "coxswain/control/los_pid.hpp"
+
+#include <cmath>
+
+namespace coxswain {
+
+LosPidController::LosPidController(ControllerContext ctx, LosPidParams params)
+    : Controller(std::move(ctx)), params_(params) {
+  const VesselParams& m = ctx_.nominal;
+  // Heading: m33 psi'' + d33 psi' = tau_r. PD + I placed at s^2 + 2 zeta w s + w^2.
+  const double w = params_.omega_psi;
+  gains_.kp_psi = m.m33 * w * w;
+  gains_.kd_psi = std::max(0.0, 2.0 * params_.zeta_psi * w * m.m33 - m.d33);
+  gains_.ki_psi = gains_.kp_psi * params_.integral_psi * w;
+  // Surge: m11 u' + d11 u = tau_u. P places the pole at -omega_u, with d11 u_d as feedforward.
+  gains_.kp_u = std::max(0.0, m.m11 * params_.omega_u - m.d11);
+  gains_.ki_u = m.m11 * params_.omega_u * params_.integral_u * params_.omega_u;
+  declare_signals({"int_psi", "int_u"});
+}
+
+void LosPidController::reset(const Measurement& m) {
+  theta_ = initial_theta(ctx_.path, m.x, m.y);
+  int_psi_ = 0.0;
+  int_u_ = 0.0;
+  fault_ = false;
+}
+
+Wrench LosPidController::update(const Measurement& m) {
+  if (reject_nonfinite(m)) return safe_command();
+  const double h = ctx_.control_period;
+  const PathFrame f = path_frame(ctx_.path, theta_, m.x, m.y);
+  const double U = std::hypot(m.u, m.v);
+  const double psi_d = wrap_to_pi(f.gamma_p - std::atan(f.y_e / params_.lookahead));
+
+  const double e_psi = wrap_to_pi(m.psi - psi_d);
+  const double e_u = m.u - ctx_.u_d;
+  const ActuatorLimits& lim = ctx_.limits;
+  const double tau_r_free = -gains_.kp_psi * e_psi - gains_.kd_psi * m.r;
+  const double tau_u_free = ctx_.nominal.d11 * ctx_.u_d - gains_.kp_u * e_u;
+  Wrench cmd{tau_u_free - gains_.ki_u * int_u_, tau_r_free - gains_.ki_psi * int_psi_};
+
+  // Anti-windup by conditional integration: integrate only while the command is inside the
+  // limits, or when the error drives it back inside.
+  const bool r_high = cmd.tau_r >= lim.tau_r_max, r_low = cmd.tau_r <= lim.tau_r_min;
+  if (!(r_high && e_psi < 0.0) && !(r_low && e_psi > 0.0)) int_psi_ += h * e_psi;
+  const bool u_high = cmd.tau_u >= lim.tau_u_max, u_low = cmd.tau_u <= lim.tau_u_min;
+  if (!(u_high && e_u < 0.0) && !(u_low && e_u > 0.0)) int_u_ += h * e_u;
+
+  theta_ += h * path_variable_rate(f, U, m.psi, params_.k_s);  // eq. (19), forward Euler
+  guidance_ = {theta_, f.x_e, f.y_e, psi_d};
+  signals()[0] = int_psi_;
+  signals()[1] = int_u_;
+  return cmd;
+}
+
+}  // namespace coxswain

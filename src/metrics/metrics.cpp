@@ -1,0 +1,51 @@
+#include "coxswain/metrics/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace coxswain {
+
+void MetricsAccumulator::add(double t, double x_e, double y_e, const Wrench& cmd,
+                             const Wrench& applied) {
+  const double ax = std::abs(x_e), ay = std::abs(y_e);
+  if (samples_ == 0) y0_sign_ = (y_e > 0.0) - (y_e < 0.0);
+  m_.iea_xe += ax * h_;
+  m_.iea_ye += ay * h_;
+  m_.ise_ye += y_e * y_e * h_;
+  m_.itae_ye += t * ay * h_;
+  if (ax >= cfg_.settling_band) last_out_xe_ = t;
+  if (ay >= cfg_.settling_band) last_out_ye_ = t;
+  if (y0_sign_ != 0.0) m_.overshoot_ye = std::max(m_.overshoot_ye, -y0_sign_ * y_e);
+  if (t >= cfg_.tail_start) {
+    ++tail_samples_;
+    tail_sq_ += y_e * y_e;
+    m_.max_abs_ye_tail = std::max(m_.max_abs_ye_tail, ay);
+  }
+  m_.max_abs_tau_u = std::max(m_.max_abs_tau_u, std::abs(applied.tau_u));
+  m_.max_abs_tau_r = std::max(m_.max_abs_tau_r, std::abs(applied.tau_r));
+  sat_u_ += cmd.tau_u != applied.tau_u;
+  sat_r_ += cmd.tau_r != applied.tau_r;
+  if (have_prev_) {
+    m_.tv_tau_u += std::abs(applied.tau_u - prev_.tau_u);
+    m_.tv_tau_r += std::abs(applied.tau_r - prev_.tau_r);
+  }
+  prev_ = applied;
+  have_prev_ = true;
+  last_t_ = t;
+  ++samples_;
+}
+
+Metrics MetricsAccumulator::result() const {
+  Metrics m = m_;
+  if (samples_ > 0) {
+    m.saturated_fraction_tau_u = static_cast<double>(sat_u_) / samples_;
+    m.saturated_fraction_tau_r = static_cast<double>(sat_r_) / samples_;
+    // Settled from the sample after the last one outside the band; never if the last was outside.
+    if (last_out_xe_ < last_t_) m.settling_time_xe = last_out_xe_ < 0.0 ? 0.0 : last_out_xe_ + h_;
+    if (last_out_ye_ < last_t_) m.settling_time_ye = last_out_ye_ < 0.0 ? 0.0 : last_out_ye_ + h_;
+  }
+  if (tail_samples_ > 0) m.rms_ye_tail = std::sqrt(tail_sq_ / tail_samples_);
+  return m;
+}
+
+}  // namespace coxswain
