@@ -24,7 +24,14 @@ target_compile_options(coxswain_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
 file(GLOB_RECURSE COXSWAIN_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER COXSWAIN_LIB_SOURCES EXCLUDE REGEX "/src/app/")
-add_library(coxswain ${COXSWAIN_LIB_SOURCES})
+file(GLOB_RECURSE COXSWAIN_SCENARIO_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/*.yaml)
+set(COXSWAIN_EMBEDDED ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_scenarios.cpp)
+add_custom_command(OUTPUT ${COXSWAIN_EMBEDDED}
+  COMMAND ${CMAKE_COMMAND} -DSCENARIO_DIR=${CMAKE_CURRENT_SOURCE_DIR}/scenarios
+          -DOUTPUT=${COXSWAIN_EMBEDDED} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_scenarios.cmake
+  DEPENDS ${COXSWAIN_SCENARIO_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_scenarios.cmake
+  COMMENT "Embedding shipped scenarios")
+add_library(coxswain ${COXSWAIN_LIB_SOURCES} ${COXSWAIN_EMBEDDED})
 add_library(coxswain::coxswain ALIAS coxswain)
 target_include_directories(coxswain PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -32,9 +39,7 @@ target_include_directories(coxswain PUBLIC
 target_link_libraries(coxswain PRIVATE yaml-cpp nlohmann_json::nlohmann_json
                       $<BUILD_INTERFACE:coxswain_warnings>)
 target_compile_definitions(coxswain PRIVATE
-  COXSWAIN_VERSION="${PROJECT_VERSION}"
-  COXSWAIN_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"
-  COXSWAIN_INSTALLED_SCENARIO_DIR="${CMAKE_INSTALL_FULL_DATADIR}/coxswain/scenarios")
+  COXSWAIN_VERSION="${PROJECT_VERSION}")
 set_target_properties(coxswain PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME coxswain)
 
 if(COXSWAIN_BUILD_CLI)
@@ -43,6 +48,7 @@ if(COXSWAIN_BUILD_CLI)
   set_target_properties(coxswain_cli PROPERTIES OUTPUT_NAME coxswain)
   target_link_libraries(coxswain_cli PRIVATE coxswain nlohmann_json::nlohmann_json coxswain_warnings)
   target_compile_definitions(coxswain_cli PRIVATE
+    COXSWAIN_VERSION_STRING="${PROJECT_VERSION}"
     COXSWAIN_SCRIPT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts"
     COXSWAIN_INSTALLED_SCRIPT_DIR="${CMAKE_INSTALL_FULL_DATADIR}/coxswain/scripts")
   install(TARGETS coxswain_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

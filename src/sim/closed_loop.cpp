@@ -13,7 +13,7 @@ const std::vector<std::string>& base_columns() {
   static const std::vector<std::string> cols = {
       "t",     "x",         "y",         "psi",   "u",     "v",   "r",   "x_e",
       "y_e",   "psi_d",     "theta",     "tau_u_cmd", "tau_r_cmd", "tau_u", "tau_r", "d_u",
-      "d_v",   "d_r",       "beta",      "fault"};
+      "d_v",   "d_r",       "beta",      "fault", "x_p", "y_p"};
   return cols;
 }
 
@@ -79,12 +79,13 @@ RunResult simulate(const LoopConfig& cfg, const PlantTruth& truth, const VesselS
     }
     if (recorder && k % cfg.record_every == 0) {
       const BodyForce d = truth.disturbance(t);
+      const PathPoint p = evaluate(controller.context().path, g.theta);
       double* row = recorder->next_row();
       const double base[] = {t,       s.x,         s.y,         s.psi,  s.u,  s.v,
                              s.r,     g.x_e,       g.y_e,       g.psi_d, g.theta,
                              cmd.tau_u, cmd.tau_r, applied.tau_u, applied.tau_r,
                              d.u,     d.v,         d.r,         std::atan2(s.v, s.u),
-                             controller.fault() ? 1.0 : 0.0};
+                             controller.fault() ? 1.0 : 0.0, p.x, p.y};
       std::copy(std::begin(base), std::end(base), row);
       std::copy(signals.begin(), signals.end(), row + n_base);
       if (monitor) row[n_base + signals.size()] = v_mon;

@@ -3,6 +3,7 @@
 // and a PI surge-speed loop, both with anti-windup by conditional integration. Its gains come
 // from pole placement on the nominal model (docs/controllers.md), so it scales to any vessel.
 #include "coxswain/control/controller.hpp"
+#include "coxswain/core/params.hpp"
 #include "coxswain/guidance/path_frame.hpp"
 
 namespace coxswain {
@@ -16,6 +17,19 @@ struct LosPidParams {
   double omega_u = 1.0;     // surge loop bandwidth (rad/s), > 0
   double integral_u = 0.2;  // integral corner as a fraction of omega_u, >= 0
 };
+
+template <class V>
+void visit_params(V& v, LosPidParams& p) {
+  v.number("lookahead", p.lookahead, Range::positive(), "m", "LOS look-ahead distance Delta");
+  v.number("k_s", p.k_s, Range::nonnegative(), "1/s", "along-track gain of eq. (19)");
+  v.number("omega_psi", p.omega_psi, Range::positive(), "rad/s", "heading loop natural frequency");
+  v.number("zeta_psi", p.zeta_psi, Range::positive(), "-", "heading loop damping ratio");
+  v.number("integral_psi", p.integral_psi, Range::nonnegative(), "-",
+           "heading integral corner as a fraction of omega_psi");
+  v.number("omega_u", p.omega_u, Range::positive(), "rad/s", "surge loop bandwidth");
+  v.number("integral_u", p.integral_u, Range::nonnegative(), "-",
+           "surge integral corner as a fraction of omega_u");
+}
 
 class LosPidController final : public Controller {
  public:

@@ -1,0 +1,40 @@
+#pragma once
+// Running scenarios and writing their results: one run, a comparison of controllers on the same
+// scenario, and the reproduction of the paper's Section 6.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "coxswain/scenario/scenario.hpp"
+
+namespace coxswain {
+
+struct RunArtifacts {
+  std::string controller;              // type that ran
+  RunResult result;
+  std::unique_ptr<Recorder> recorder;  // in-memory record (empty when streamed to disk)
+  std::vector<std::string> warnings;   // e.g. step size too large for a chosen bandwidth
+};
+
+/// Runs `s` under `controller_type` (the scenario's own if empty). With `out_dir` not empty,
+/// writes out_dir/timeseries.csv and out_dir/summary.json (atomically; the directory must exist).
+RunArtifacts run_scenario(const Scenario& s, const std::string& controller_type = "",
+                          const std::string& out_dir = "");
+
+/// summary.json of a run.
+std::string summary_json(const Scenario& s, const RunArtifacts& run);
+
+/// The metrics as a fixed list of (name, value or NaN for "never"), for tables.
+std::vector<std::pair<std::string, double>> metric_list(const Metrics& m);
+
+/// Compares controllers on one scenario. Writes out_dir/compare.{json,md} and each run under
+/// out_dir/<controller>/ when out_dir is not empty. Returns the Markdown table.
+struct CompareResult {
+  std::vector<RunArtifacts> runs;
+  std::string markdown;
+  std::string json;
+};
+CompareResult compare_controllers(const Scenario& s, const std::vector<std::string>& types,
+                                  const std::string& out_dir = "");
+
+}  // namespace coxswain

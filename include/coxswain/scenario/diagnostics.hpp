@@ -1,0 +1,33 @@
+#pragma once
+// Located, collected input errors: every problem of a scenario is reported at once, each with the
+// file, line and column (where YAML knows them), the key path, the value found and what was
+// expected.
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace coxswain {
+
+struct InputIssue {
+  std::string file;      // scenario file, or "<built-in>"
+  int line = 0;          // 1-based; 0 when unknown (e.g. a --set override)
+  int column = 0;        // 1-based
+  std::string key_path;  // dotted, e.g. "vessel.m11"
+  std::string message;   // "found '-3', expected a number > 0"
+  std::string to_string() const;
+};
+
+/// Thrown by the scenario loader with every issue found.
+class ScenarioError : public std::runtime_error {
+ public:
+  explicit ScenarioError(std::vector<InputIssue> issues);
+  const std::vector<InputIssue>& issues() const { return issues_; }
+
+ private:
+  std::vector<InputIssue> issues_;
+};
+
+/// Closest candidate within a small edit distance, for "did you mean ...?" ("" if none).
+std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
+
+}  // namespace coxswain

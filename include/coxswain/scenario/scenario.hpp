@@ -1,0 +1,79 @@
+#pragma once
+// A scenario: everything one simulation needs, as plain validated structs. Loaded from YAML
+// (docs/scenarios.md, key by key) with --set overrides, or built in code.
+#include <memory>
+#include <string>
+#include <vector>
+
+// TEMPORARY while the controllers are written in parallel (removed at integration).
+#if __has_include("coxswain/control/aftc.hpp") && __has_include("coxswain/control/annc.hpp")
+#include "coxswain/control/aftc.hpp"
+#include "coxswain/control/annc.hpp"
+#define COXSWAIN_WIP_HAVE_ALL 1
+#else
+#define COXSWAIN_WIP_HAVE_ALL 0
+namespace coxswain {
+struct AftcParams {};
+struct AnncParams {};
+template <class V> void visit_params(V&, AftcParams&) {}
+template <class V> void visit_params(V&, AnncParams&) {}
+}  // namespace coxswain
+#endif
+#include "coxswain/control/los_pid.hpp"
+#include "coxswain/path/path.hpp"
+#include "coxswain/scenario/diagnostics.hpp"
+#include "coxswain/sim/closed_loop.hpp"
+
+namespace coxswain {
+
+struct ControllerSpec {
+  std::string type = "aftc";  // aftc | annc | los-pid
+  double u_d = 1.0;           // desired surge speed (m/s)
+  AftcParams aftc;
+  AnncParams annc;
+  LosPidParams los_pid;
+};
+
+struct OutputSpec {
+  bool stream = false;          // write timeseries.csv while running (memory flat in duration)
+  std::size_t stream_chunk_rows = 4096;
+};
+
+struct Scenario {
+  std::string file;  // where it was loaded from ("<built-in>" for the default)
+  std::string name;
+  std::string description;
+  LoopConfig loop;             // duration, control period, integrator, recording, bounds, metrics
+  std::string vessel_preset;   // name of the preset the vessel started from ("" if none)
+  PlantTruth truth;            // nominal parameters, deviation, limits, disturbance
+  std::string disturbance_preset;
+  VesselState initial;
+  Path path = StraightLine{};
+  ControllerSpec controller;
+  OutputSpec output;
+};
+
+/// Every controller type a scenario may name.
+const std::vector<std::string>& controller_types();
+
+/// Loads and validates a scenario file; `overrides` are "dotted.key=value" (--set). Throws
+/// ScenarioError listing every problem.
+Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides = {});
+/// Same from YAML text; `source` names it in messages.
+Scenario load_scenario_text(const std::string& yaml, const std::string& source,
+                            const std::vector<std::string>& overrides = {});
+
+/// Loads a SCENARIO argument: an existing file, or the name of a shipped scenario such as
+/// "paper/straight-weak" (compiled into the library, so it works from any install). Throws
+/// ScenarioError if it is neither.
+Scenario load_scenario(const std::string& name_or_file, const std::vector<std::string>& overrides = {});
+/// Names of the shipped scenarios ("paper/straight-weak", ...).
+std::vector<std::string> shipped_scenarios();
+/// YAML text of a shipped scenario, or nullptr.
+const char* shipped_scenario_text(const std::string& name);
+
+/// Builds the scenario's controller (or `type_override` if not empty) from what a vessel's
+/// computer knows: the path, the nominal model, its limits, its period. Never the truth.
+std::unique_ptr<Controller> make_controller(const Scenario& s, const std::string& type_override = "");
+
+}  // namespace coxswain

@@ -1,0 +1,58 @@
+# Paper, Section 6.1.2, Table 2, Figure 5: Curve path following under weak interference (eq. 94)
+# Every value the paper leaves open is marked "(choice)" and explained in docs/reproduction.md.
+name: curve-weak
+description: >-
+  Curve path following under weak interference (eq. 94). Reproduces the paper's Section 6.1.2, Table 2, Figure 5 (Appl. Sci. 2022, 12(5), 2696).
+duration: 200            # s (choice: the paper does not state its horizon)
+control_period: 0.01     # s (choice)
+integrator:
+  method: rk4
+  substeps: 1
+vessel:
+  preset: paper-usv      # (choice) paper's ref. [39] unidentified; errata's diagonal set
+  limits:                # (choice) tight enough that saturation acts in the initial transient
+    tau_u_min: -200      # N
+    tau_u_max: 200
+    tau_r_min: -100      # N m
+    tau_r_max: 100
+  deviation:             # Remark 1: f_bar = (1 + k) f; "about 10 percent" (Sec. 6)
+    k_u: 0.1
+    k_v: 0.1
+    k_r: 0.1
+initial_state:           # (choice) not given by the paper
+  x: 0                   # m, north
+  y: 10                  # m, east
+  psi_deg: 0
+  u: 0
+  v: 0
+  r: 0
+path:                    # Sec. 6.1.2: p_d(theta) = [20 sin(theta/20) + theta, theta]
+  type: sine
+  amplitude: 20
+  wavelength: 20
+environment:
+  disturbance:
+    preset: paper-weak
+controller:
+  type: aftc
+  u_d: 1.0               # m/s
+  aftc:                  # gains as Sec. 6 lists them
+    k_beta: 6
+    Delta: 10
+    k_s: 10
+    k_r: 10
+    k_psi: 12
+    c_r: 8.3
+    sigma_r: 0.001
+    k_zeta_r: 0.01
+    k_zeta_r1: 1
+    k_zeta_r0: 0.01
+    k_u: 25
+    c_u: 0.95
+    sigma_u: 0.001
+    k_zeta_u: 0.01
+    k_zeta_u1: 1
+    k_zeta_u0: 0.01
+    gamma: 0.6
+output:
+  record_every: 10       # every 0.1 s in timeseries.csv; metrics use every period

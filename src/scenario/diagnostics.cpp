@@ -1,0 +1,57 @@
+#include "coxswain/scenario/diagnostics.hpp"
+
+#include <algorithm>
+
+namespace coxswain {
+
+std::string InputIssue::to_string() const {
+  std::string s = file;
+  if (line > 0) {
+    s.append(":").append(std::to_string(line)).append(":").append(std::to_string(column));
+  }
+  s.append(": ");
+  if (!key_path.empty()) s.append(key_path).append(": ");
+  s.append(message);
+  return s;
+}
+
+namespace {
+std::string join(const std::vector<InputIssue>& issues) {
+  std::string s;
+  for (const auto& i : issues) {
+    if (!s.empty()) s.push_back('\n');
+    s.append(i.to_string());
+  }
+  return s;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+}  // namespace
+
+ScenarioError::ScenarioError(std::vector<InputIssue> issues)
+    : std::runtime_error(join(issues)), issues_(std::move(issues)) {}
+
+std::string closest_match(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, word.size() / 3) + 1;
+  for (const auto& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_d) best_d = d, best = c;
+  }
+  return best;
+}
+
+}  // namespace coxswain

@@ -1,0 +1,462 @@
+#include "coxswain/scenario/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "coxswain/core/math.hpp"
+#include "yaml_reader.hpp"
+
+namespace coxswain {
+namespace detail {
+const std::vector<std::pair<const char*, const char*>>& embedded_scenarios();
+}
+
+namespace {
+
+using detail::MapReader;
+using detail::ReadContext;
+
+constexpr double kDeg = kPi / 180.0;
+
+// ---------------------------------------------------------------- --set overrides
+
+/// Applies "a.b.c=value" to the YAML tree, creating maps on the way. Returns "" or an error.
+std::string apply_override(YAML::Node root, const std::string& assignment, std::string& key_out) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    return "--set '" + assignment + "': expected KEY=VALUE, e.g. --set initial_state.y=20";
+  const std::string key = assignment.substr(0, eq);
+  key_out = key;
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (part.empty()) return "--set '" + assignment + "': empty component in key path '" + key + "'";
+    parts.push_back(part);
+  }
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(eq + 1));
+  } catch (const YAML::Exception&) {
+    value = YAML::Node(assignment.substr(eq + 1));
+  }
+  if (!value.IsDefined() || value.IsNull()) value = YAML::Node(assignment.substr(eq + 1));
+  YAML::Node node = root;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::string& p = parts[i];
+    const bool last = i + 1 == parts.size();
+    if (node.IsSequence()) {
+      const bool digits = std::all_of(p.begin(), p.end(), ::isdigit);
+      if (!digits || std::stoul(p) >= node.size())
+        return "--set " + key + ": '" + p + "' is not an index of the list (size " +
+               std::to_string(node.size()) + ")";
+      const std::size_t idx = std::stoul(p);
+      if (last) {
+        node[idx] = value;
+        return "";
+      }
+      YAML::Node child = node[idx];
+      node = child;
+      continue;
+    }
+    if (node.IsScalar()) return "--set " + key + ": '" + parts[i - 1] + "' holds a value, not keys";
+    if (last) {
+      node[p] = value;
+      return "";
+    }
+    YAML::Node child = node[p];
+    if (!child.IsDefined() || child.IsNull()) {
+      node[p] = YAML::Node(YAML::NodeType::Map);
+      child = node[p];
+    }
+    node = child;
+  }
+  return "";
+}
+
+// ---------------------------------------------------------------- sections
+
+template <class Params>
+struct ParamsReader {
+  static void read(MapReader& r, Params& p) {
+    visit_params(r, p);
+    r.finish();
+  }
+};
+
+void read_integrator(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
+  if (!n.IsDefined() || n.IsNull()) return;
+  std::string method = s.loop.integrator == IntegratorMethod::rk4 ? "rk4" : "euler";
+  if (n.IsScalar()) {
+    YAML::Node wrapped(YAML::NodeType::Map);
+    wrapped["method"] = n;
+    MapReader r(wrapped, "integrator", ctx);
+    r.choice("method", method, {"rk4", "euler"}, "integration method");
+  } else {
+    MapReader r(n, "integrator", ctx);
+    r.choice("method", method, {"rk4", "euler"}, "integration method");
+    r.integer("substeps", s.loop.substeps, 1, 10000, "plant steps per control period");
+    r.finish();
+  }
+  s.loop.integrator = method == "rk4" ? IntegratorMethod::rk4 : IntegratorMethod::euler;
+}
+
+void read_vessel(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
+  MapReader r(n, "vessel", ctx);
+  std::vector<std::string> names;
+  for (const auto& p : vessel_presets()) names.emplace_back(p.name);
+  const YAML::Node preset = r.node("preset");
+  if (preset.IsDefined() && !preset.IsNull()) {
+    const std::string name = preset.IsScalar() ? preset.Scalar() : "";
+    if (auto p = find_vessel_preset(name)) {
+      s.vessel_preset = name;
+      s.truth.params = p->params;
+      s.truth.limits = p->limits;
+    } else {
+      std::string list;
+      for (const auto& x : names) list += (list.empty() ? "" : ", ") + x;
+      std::string msg = "found " + detail::describe_node(preset) + ", expected a vessel preset (" + list + ")";
+      const std::string near = closest_match(name, names);
+      if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+      ctx.error(preset, "vessel.preset", msg);
+    }
+  }
+  VesselParams& p = s.truth.params;
+  r.number("m11", p.m11, Range::positive(), "kg", "surge inertia incl. added mass");
+  r.number("m22", p.m22, Range::positive(), "kg", "sway inertia incl. added mass");
+  r.number("m33", p.m33, Range::positive(), "kg m^2", "yaw inertia incl. added mass");
+  r.number("d11", p.d11, Range::positive(), "kg/s", "linear surge damping");
+  r.number("d22", p.d22, Range::positive(), "kg/s", "linear sway damping");
+  r.number("d33", p.d33, Range::positive(), "kg m^2/s", "linear yaw damping");
+  {
+    MapReader lim(r.node("limits"), "vessel.limits", ctx);
+    ActuatorLimits& l = s.truth.limits;
+    lim.number("tau_u_min", l.tau_u_min, Range::any(), "N", "lower surge force limit");
+    lim.number("tau_u_max", l.tau_u_max, Range::any(), "N", "upper surge force limit");
+    lim.number("tau_r_min", l.tau_r_min, Range::any(), "N m", "lower yaw moment limit");
+    lim.number("tau_r_max", l.tau_r_max, Range::any(), "N m", "upper yaw moment limit");
+    lim.finish();
+    if (!(l.tau_u_min < l.tau_u_max))
+      ctx.error(lim.node("tau_u_min"), "vessel.limits.tau_u_min",
+                "tau_u_min (" + std::to_string(l.tau_u_min) + ") must be < tau_u_max (" +
+                    std::to_string(l.tau_u_max) + ")");
+    if (!(l.tau_r_min < l.tau_r_max))
+      ctx.error(lim.node("tau_r_min"), "vessel.limits.tau_r_min",
+                "tau_r_min (" + std::to_string(l.tau_r_min) + ") must be < tau_r_max (" +
+                    std::to_string(l.tau_r_max) + ")");
+  }
+  {
+    MapReader dev(r.node("deviation"), "vessel.deviation", ctx);
+    ModelDeviation& d = s.truth.deviation;
+    const Range above_minus_one = Range::above(-1.0);
+    dev.number("k_u", d.k_u, above_minus_one, "-", "surge: f_bar_u = (1 + k_u) f_u");
+    dev.number("k_v", d.k_v, above_minus_one, "-", "sway: f_bar_v = (1 + k_v) f_v");
+    dev.number("k_r", d.k_r, above_minus_one, "-", "yaw: f_bar_r = (1 + k_r) f_r");
+    dev.finish();
+  }
+  r.finish();
+}
+
+void read_initial_state(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
+  MapReader r(n, "initial_state", ctx);
+  VesselState& x = s.initial;
+  r.number("x", x.x, Range::any(), "m", "north position");
+  r.number("y", x.y, Range::any(), "m", "east position");
+  r.degrees("psi_deg", x.psi, Range::any(), "heading from north, clockwise");
+  r.number("u", x.u, Range::any(), "m/s", "surge velocity");
+  r.number("v", x.v, Range::any(), "m/s", "sway velocity");
+  r.number("r", x.r, Range::any(), "rad/s", "yaw rate");
+  r.finish();
+}
+
+void read_path(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
+  MapReader r(n, "path", ctx);
+  if (!r.valid()) return;
+  std::string type = path_type_name(s.path);
+  r.choice("type", type, {"straight", "sine", "circle", "waypoints"}, "path type");
+  if (type == "straight") {
+    StraightLine p = std::holds_alternative<StraightLine>(s.path) ? std::get<StraightLine>(s.path)
+                                                                   : StraightLine{};
+    r.number("x0", p.x0, Range::any(), "m", "a point of the line, north");
+    r.number("y0", p.y0, Range::any(), "m", "a point of the line, east");
+    r.degrees("heading_deg", p.heading, Range::any(), "course of the line from north");
+    s.path = p;
+  } else if (type == "sine") {
+    SineCurve p;
+    r.number("amplitude", p.amplitude, Range::any(), "m", "A of p = [A sin(theta/lambda) + theta, theta]");
+    r.number("wavelength", p.wavelength, Range::positive(), "m", "lambda");
+    r.number("x0", p.x0, Range::any(), "m", "offset north");
+    r.number("y0", p.y0, Range::any(), "m", "offset east");
+    s.path = p;
+  } else if (type == "circle") {
+    CirclePath p;
+    r.number("cx", p.cx, Range::any(), "m", "centre north");
+    r.number("cy", p.cy, Range::any(), "m", "centre east");
+    r.number("radius", p.radius, Range::positive(), "m", "radius");
+    r.degrees("start_angle_deg", p.start_angle, Range::any(), "bearing of the start from the centre");
+    std::string dir = p.clockwise ? "clockwise" : "counterclockwise";
+    r.choice("direction", dir, {"clockwise", "counterclockwise"}, "direction of travel");
+    p.clockwise = dir == "clockwise";
+    s.path = p;
+  } else {
+    double corner = 5.0;
+    r.number("corner_radius", corner, Range::nonnegative(), "m", "fillet radius at corners");
+    const YAML::Node pts = r.node("points");
+    std::vector<PolylinePath::Waypoint> wps;
+    bool ok = true;
+    if (!pts.IsDefined() || !pts.IsSequence()) {
+      ctx.error(pts.IsDefined() ? pts : n, "path.points",
+                "found " + detail::describe_node(pts) + ", expected a list of [x, y] waypoints");
+      ok = false;
+    } else {
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        const std::string kp = "path.points." + std::to_string(i);
+        const YAML::Node pt = pts[i];
+        if (!pt.IsSequence() || pt.size() != 2) {
+          ctx.error(pt, kp, "found " + detail::describe_node(pt) + ", expected [x, y] in metres");
+          ok = false;
+          continue;
+        }
+        double x = 0, y = 0;
+        ok = detail::scalar_number(pt[0], kp + ".0", ctx, x) && ok;
+        ok = detail::scalar_number(pt[1], kp + ".1", ctx, y) && ok;
+        wps.push_back({x, y});
+      }
+    }
+    if (ok) {
+      try {
+        s.path = PolylinePath(std::move(wps), corner);
+      } catch (const std::invalid_argument& e) {
+        ctx.error(pts, "path.points", std::string("degenerate geometry: ") + e.what());
+      }
+    }
+  }
+  r.finish();
+}
+
+void read_signal(const YAML::Node& n, const std::string& path, DisturbanceSignal& sig,
+                 ReadContext& ctx) {
+  MapReader r(n, path, ctx);
+  if (!r.valid() || !n.IsDefined() || n.IsNull()) return;
+  sig = DisturbanceSignal{};
+  r.number("constant", sig.constant, Range::any(), "N or N m", "constant part");
+  const YAML::Node terms = r.node("terms");
+  if (terms.IsDefined() && !terms.IsNull()) {
+    if (!terms.IsSequence()) {
+      ctx.error(terms, path + ".terms", "found " + detail::describe_node(terms) +
+                                            ", expected a list of {amplitude, omega, phase}");
+    } else {
+      for (std::size_t i = 0; i < terms.size(); ++i) {
+        const std::string kp = path + ".terms." + std::to_string(i);
+        MapReader t(terms[i], kp, ctx);
+        SinusoidTerm term;
+        t.number("amplitude", term.amplitude, Range::any(), "N or N m", "amplitude");
+        t.number("omega", term.omega, Range::nonnegative(), "rad/s", "angular frequency");
+        const bool rad = t.has("phase"), deg = t.has("phase_deg");
+        t.number("phase", term.phase, Range::any(), "rad", "phase");
+        t.degrees("phase_deg", term.phase, Range::any(), "phase");
+        if (rad && deg) ctx.error(terms[i], kp, "give phase or phase_deg, not both");
+        t.finish();
+        if (!sig.add(term.amplitude, term.omega, term.phase))
+          ctx.error(terms[i], kp,
+                    "too many terms: at most " + std::to_string(DisturbanceSignal::kMaxTerms));
+      }
+    }
+  }
+  r.finish();
+}
+
+void read_environment(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
+  MapReader r(n, "environment", ctx);
+  MapReader d(r.node("disturbance"), "environment.disturbance", ctx);
+  const YAML::Node preset = d.node("preset");
+  if (preset.IsDefined() && !preset.IsNull()) {
+    const std::string name = preset.IsScalar() ? preset.Scalar() : "";
+    if (auto p = find_disturbance_preset(name)) {
+      s.truth.disturbance = *p;
+      s.disturbance_preset = name;
+    } else {
+      std::string msg = "found " + detail::describe_node(preset) +
+                        ", expected a disturbance preset (none, paper-weak, paper-strong)";
+      const std::string near = closest_match(name, {"none", "paper-weak", "paper-strong"});
+      if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+      ctx.error(preset, "environment.disturbance.preset", msg);
+    }
+  }
+  read_signal(d.node("u"), "environment.disturbance.u", s.truth.disturbance.u, ctx);
+  read_signal(d.node("v"), "environment.disturbance.v", s.truth.disturbance.v, ctx);
+  read_signal(d.node("r"), "environment.disturbance.r", s.truth.disturbance.r, ctx);
+  d.finish();
+  r.finish();
+}
+
+void read_controller(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
+  MapReader r(n, "controller", ctx);
+  std::string type = s.controller.type;
+  r.choice("type", type, {"aftc", "annc", "los-pid"}, "controller type");
+  s.controller.type = type;
+  r.number("u_d", s.controller.u_d, Range::positive(), "m/s", "desired surge speed");
+  {
+    MapReader a(r.node("aftc"), "controller.aftc", ctx);
+    ParamsReader<AftcParams>::read(a, s.controller.aftc);
+  }
+  {
+    MapReader a(r.node("annc"), "controller.annc", ctx);
+    ParamsReader<AnncParams>::read(a, s.controller.annc);
+  }
+  {
+    MapReader a(r.node("los_pid"), "controller.los_pid", ctx);
+    ParamsReader<LosPidParams>::read(a, s.controller.los_pid);
+  }
+  r.finish();
+}
+
+void read_output(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
+  MapReader r(n, "output", ctx);
+  r.integer("record_every", s.loop.record_every, 1, 1000000000, "record every k-th period");
+  r.flag("stream", s.output.stream, "write timeseries.csv while running");
+  r.number("settling_band", s.loop.metrics.settling_band, Range::positive(), "m",
+           "band of the settling-time metrics");
+  MapReader b(r.node("bounds"), "output.bounds", ctx);
+  b.number("max_position", s.loop.bounds.max_position, Range::positive(), "m", "divergence bound");
+  b.number("max_speed", s.loop.bounds.max_speed, Range::positive(), "m/s", "divergence bound");
+  b.number("max_yaw_rate", s.loop.bounds.max_yaw_rate, Range::positive(), "rad/s",
+           "divergence bound");
+  b.finish();
+  r.finish();
+}
+
+Scenario read_root(const YAML::Node& root, ReadContext& ctx) {
+  Scenario s;
+  s.file = ctx.file;
+  if (auto p = find_vessel_preset("paper-usv")) {
+    s.vessel_preset = "paper-usv";
+    s.truth.params = p->params;
+    s.truth.limits = p->limits;
+  }
+  MapReader r(root, "", ctx);
+  if (!r.valid()) return s;
+  r.text("name", s.name, "scenario name");
+  r.text("description", s.description, "free text");
+  r.number("duration", s.loop.duration, Range::positive(), "s", "simulated time");
+  r.number("control_period", s.loop.control_period, Range::open(0.0, 10.0), "s", "h");
+  read_integrator(r.node("integrator"), s, ctx);
+  read_vessel(r.node("vessel"), s, ctx);
+  read_initial_state(r.node("initial_state"), s, ctx);
+  read_path(r.node("path"), s, ctx);
+  read_environment(r.node("environment"), s, ctx);
+  read_controller(r.node("controller"), s, ctx);
+  read_output(r.node("output"), s, ctx);
+  r.accept("campaign");  // read by the campaign runner
+  r.finish();
+  if (s.loop.duration < s.loop.control_period && s.loop.duration > 0 && s.loop.control_period > 0)
+    ctx.error(root["duration"], "duration", "must be at least control_period");
+  if (s.name.empty()) s.name = std::filesystem::path(ctx.file).stem().string();
+  s.loop.metrics.tail_start = 0.8 * s.loop.duration;
+  return s;
+}
+
+}  // namespace
+
+const std::vector<std::string>& controller_types() {
+  static const std::vector<std::string> t = {"aftc", "annc", "los-pid"};
+  return t;
+}
+
+Scenario load_scenario_text(const std::string& yaml, const std::string& source,
+                            const std::vector<std::string>& overrides) {
+  ReadContext ctx;
+  ctx.file = source;
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    InputIssue i{source, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax error: " + e.msg};
+    throw ScenarioError({i});
+  }
+  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  for (const auto& o : overrides) {
+    std::string key;
+    std::string err;
+    try {
+      err = apply_override(root, o, key);
+    } catch (const YAML::Exception& e) {
+      err = "--set '" + o + "': " + e.what();
+    }
+    if (!err.empty()) ctx.issues.push_back({source, 0, 0, key, err});
+    else ctx.overridden.insert(key);
+  }
+  Scenario s;
+  try {
+    s = read_root(root, ctx);
+  } catch (const YAML::Exception& e) {
+    ctx.issues.push_back({source, e.mark.line + 1, e.mark.column + 1, "", e.what()});
+  }
+  if (!ctx.issues.empty()) throw ScenarioError(std::move(ctx.issues));
+  return s;
+}
+
+Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError({{path, 0, 0, "", "cannot open the scenario file"}});
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ScenarioError({{path, 0, 0, "", "cannot read the scenario file"}});
+  return load_scenario_text(text.str(), path, overrides);
+}
+
+std::vector<std::string> shipped_scenarios() {
+  std::vector<std::string> names;
+  for (const auto& [name, text] : detail::embedded_scenarios()) names.emplace_back(name);
+  return names;
+}
+
+const char* shipped_scenario_text(const std::string& name) {
+  for (const auto& [n, text] : detail::embedded_scenarios())
+    if (name == n) return text;
+  return nullptr;
+}
+
+Scenario load_scenario(const std::string& name_or_file, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(name_or_file, ec))
+    return load_scenario_file(name_or_file, overrides);
+  std::string name = name_or_file;
+  if (name.size() > 5 && name.ends_with(".yaml")) name.resize(name.size() - 5);
+  if (const char* text = shipped_scenario_text(name)) {
+    Scenario s = load_scenario_text(text, name + ".yaml (shipped)", overrides);
+    return s;
+  }
+  if (std::filesystem::exists(name_or_file, ec))
+    throw ScenarioError({{name_or_file, 0, 0, "", "is not a regular file"}});
+  const auto names = shipped_scenarios();
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  std::string msg = "no such file, and no shipped scenario of that name (shipped: " + list + ")";
+  const std::string near = closest_match(name, names);
+  if (!near.empty()) msg += "; did you mean '" + near + "'?";
+  throw ScenarioError({{name_or_file, 0, 0, "", msg}});
+}
+
+std::unique_ptr<Controller> make_controller(const Scenario& s, const std::string& type_override) {
+  const std::string type = type_override.empty() ? s.controller.type : type_override;
+  ControllerContext ctx;
+  ctx.path = s.path;
+  ctx.nominal = s.truth.params;   // the nominal model: the deviation stays on the truth side
+  ctx.limits = s.truth.limits;    // the vessel's own actuator limits
+  ctx.control_period = s.loop.control_period;
+  ctx.u_d = s.controller.u_d;
+#if COXSWAIN_WIP_HAVE_ALL
+  if (type == "aftc") return std::make_unique<AftcController>(ctx, s.controller.aftc);
+  if (type == "annc") return std::make_unique<AnncController>(ctx, s.controller.annc);
+#endif
+  if (type == "los-pid") return std::make_unique<LosPidController>(ctx, s.controller.los_pid);
+  throw ScenarioError({{s.file, 0, 0, "controller.type",
+                        "found '" + type + "', expected one of: aftc, annc, los-pid"}});
+}
+
+}  // namespace coxswain

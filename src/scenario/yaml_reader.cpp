@@ -1,0 +1,174 @@
+#include "yaml_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace coxswain::detail {
+
+void ReadContext::error(const YAML::Node& at, const std::string& key_path,
+                        const std::string& message) {
+  InputIssue issue;
+  issue.file = file;
+  issue.key_path = key_path;
+  issue.message = message;
+  if (overridden.count(key_path)) {
+    issue.message += " (from --set " + key_path + ")";
+  } else if (at.IsDefined() && at.Mark().line >= 0) {
+    issue.line = at.Mark().line + 1;
+    issue.column = at.Mark().column + 1;
+  }
+  issues.push_back(std::move(issue));
+}
+
+std::string describe_node(const YAML::Node& n) {
+  if (!n.IsDefined()) return "nothing";
+  if (n.IsNull()) return "an empty value";
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  return "a map";
+}
+
+bool scalar_number(const YAML::Node& n, const std::string& key_path, ReadContext& ctx,
+                   double& out) {
+  double value = 0.0;
+  bool ok = n.IsScalar();
+  if (ok) {
+    // yaml-cpp accepts some non-numbers (e.g. "1abc" is rejected, ".inf" accepted); do our own.
+    const std::string& s = n.Scalar();
+    std::istringstream is(s);
+    is.imbue(std::locale::classic());
+    is >> value;
+    ok = !is.fail() && is.eof() && !s.empty();
+    if (!ok) {
+      try {
+        value = n.as<double>();
+        ok = true;
+      } catch (const YAML::Exception&) {
+        ok = false;
+      }
+    }
+  }
+  if (!ok) {
+    ctx.error(n, key_path, "found " + describe_node(n) + ", expected a number");
+    return false;
+  }
+  if (!std::isfinite(value)) {
+    ctx.error(n, key_path, "found " + describe_node(n) + ", expected a finite number");
+    return false;
+  }
+  out = value;
+  return true;
+}
+
+MapReader::MapReader(const YAML::Node& node, std::string path, ReadContext& ctx)
+    : node_(node), path_(std::move(path)), ctx_(ctx) {
+  if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) {
+    ctx_.error(node_, path_, "found " + describe_node(node_) + ", expected a map of keys");
+    valid_ = false;
+  }
+}
+
+bool MapReader::has(const char* key) const {
+  return valid_ && node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
+}
+
+YAML::Node MapReader::node(const char* key) {
+  known_.emplace_back(key);
+  if (!valid_ || !node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  return node_[key];
+}
+
+void MapReader::number(const char* key, double& out, Range range, const char* unit,
+                       const char*) {
+  const YAML::Node n = node(key);
+  if (!n.IsDefined() || n.IsNull()) return;
+  double v;
+  if (!scalar_number(n, key_path(key), ctx_, v)) return;
+  if (!range.contains(v)) {
+    std::string u = (unit && *unit && std::string(unit) != "-") ? std::string(" (") + unit + ")" : "";
+    ctx_.error(n, key_path(key), "found " + describe_node(n) + ", expected " + range.describe() + u);
+    return;
+  }
+  out = v;
+}
+
+void MapReader::integer(const char* key, int& out, int lo, int hi, const char*) {
+  const YAML::Node n = node(key);
+  if (!n.IsDefined() || n.IsNull()) return;
+  double v;
+  const std::string expected =
+      "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  if (!n.IsScalar() || !scalar_number(n, key_path(key), ctx_, v)) return;
+  if (v != std::floor(v) || v < lo || v > hi) {
+    ctx_.error(n, key_path(key), "found " + describe_node(n) + ", expected " + expected);
+    return;
+  }
+  out = static_cast<int>(v);
+}
+
+void MapReader::flag(const char* key, bool& out, const char*) {
+  const YAML::Node n = node(key);
+  if (!n.IsDefined() || n.IsNull()) return;
+  const std::string s = n.IsScalar() ? n.Scalar() : "";
+  if (s == "true" || s == "True" || s == "yes" || s == "on") {
+    out = true;
+  } else if (s == "false" || s == "False" || s == "no" || s == "off") {
+    out = false;
+  } else {
+    ctx_.error(n, key_path(key), "found " + describe_node(n) + ", expected true or false");
+  }
+}
+
+void MapReader::choice(const char* key, std::string& out,
+                       std::initializer_list<const char*> allowed, const char*) {
+  const YAML::Node n = node(key);
+  if (!n.IsDefined() || n.IsNull()) return;
+  std::vector<std::string> options(allowed.begin(), allowed.end());
+  if (n.IsScalar() && std::find(options.begin(), options.end(), n.Scalar()) != options.end()) {
+    out = n.Scalar();
+    return;
+  }
+  std::string list;
+  for (const auto& o : options) list += (list.empty() ? "" : ", ") + o;
+  std::string msg = "found " + describe_node(n) + ", expected one of: " + list;
+  if (n.IsScalar()) {
+    const std::string near = closest_match(n.Scalar(), options);
+    if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+  }
+  ctx_.error(n, key_path(key), msg);
+}
+
+void MapReader::text(const char* key, std::string& out, const char*) {
+  const YAML::Node n = node(key);
+  if (!n.IsDefined() || n.IsNull()) return;
+  if (!n.IsScalar()) {
+    ctx_.error(n, key_path(key), "found " + describe_node(n) + ", expected a text");
+    return;
+  }
+  out = n.Scalar();
+}
+
+void MapReader::degrees(const char* key, double& out_rad, Range range_deg, const char* doc) {
+  double deg = out_rad * 180.0 / M_PI;
+  const bool present = has(key);
+  number(key, deg, range_deg, "deg", doc);
+  if (present) out_rad = deg * M_PI / 180.0;
+}
+
+void MapReader::finish() {
+  if (!valid_ || !node_.IsMap()) return;
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const std::string key = it->first.IsScalar() ? it->first.Scalar() : "?";
+    if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
+    std::string msg = "unknown key '" + key + "'";
+    const std::string near = closest_match(key, known_);
+    if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+    std::string allowed;
+    for (const auto& k : known_) allowed += (allowed.empty() ? "" : ", ") + k;
+    msg += "; expected one of: " + allowed;
+    ctx_.error(it->first, key_path(key.c_str()), msg);
+  }
+}
+
+}  // namespace coxswain::detail

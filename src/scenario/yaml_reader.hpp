@@ -1,0 +1,71 @@
+#pragma once
+// Walks a YAML map, reading typed, range-checked values into parameter structs and collecting
+// every problem as a located InputIssue. Doubles as the visitor of visit_params().
+#include <yaml-cpp/yaml.h>
+
+#include <initializer_list>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "coxswain/core/params.hpp"
+#include "coxswain/scenario/diagnostics.hpp"
+
+namespace coxswain::detail {
+
+/// Shared by every reader of one scenario: file name, --set paths, the issues found.
+struct ReadContext {
+  std::string file;
+  std::set<std::string> overridden;  // key paths set by --set (their marks mean nothing)
+  std::vector<InputIssue> issues;
+
+  void error(const YAML::Node& at, const std::string& key_path, const std::string& message);
+};
+
+/// Quotes a scalar as found, or names the node kind.
+std::string describe_node(const YAML::Node& n);
+
+class MapReader {
+ public:
+  /// `node` must be a map (or undefined/null: then every key is absent); `path` is its key path.
+  MapReader(const YAML::Node& node, std::string path, ReadContext& ctx);
+  MapReader(const MapReader&) = delete;
+  ~MapReader() = default;
+
+  bool valid() const { return valid_; }
+  bool has(const char* key) const;
+  std::string key_path(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
+  /// Raw node of a key (marks it as known). Undefined if absent.
+  YAML::Node node(const char* key);
+  /// Marks keys as known without reading them (documented keys handled elsewhere).
+  void accept(const char* key) { known_.emplace_back(key); }
+
+  // visit_params() visitor interface: absent keys keep the struct's default.
+  void number(const char* key, double& out, Range range, const char* unit, const char* doc);
+  void integer(const char* key, int& out, int lo, int hi, const char* doc);
+  void flag(const char* key, bool& out, const char* doc);
+  void choice(const char* key, std::string& out, std::initializer_list<const char*> allowed,
+              const char* doc);
+  void text(const char* key, std::string& out, const char* doc);
+  /// Angle given in degrees under `key` (e.g. heading_deg); stored in radians.
+  void degrees(const char* key, double& out_rad, Range range_deg, const char* doc);
+
+  /// Reports every key of the map that no read asked for, with a "did you mean" suggestion.
+  void finish();
+  ReadContext& context() { return ctx_; }
+  const YAML::Node& yaml() const { return node_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  YAML::Node node_;
+  std::string path_;
+  ReadContext& ctx_;
+  std::vector<std::string> known_;
+  bool valid_ = true;
+};
+
+/// Parses a scalar as a finite double; reports and returns false otherwise.
+bool scalar_number(const YAML::Node& n, const std::string& key_path, ReadContext& ctx,
+                   double& out);
+
+}  // namespace coxswain::detail
