@@ -1,2 +1,73 @@
+// coxswain_bench: speed targets live here, never in unit tests (docs/performance.md).
 #include <benchmark/benchmark.h>
+
+#include <memory>
+
+#include "coxswain/experiment/run.hpp"
+#include "coxswain/scenario/scenario.hpp"
+#include "coxswain/sim/closed_loop.hpp"
+
+using namespace coxswain;
+
+namespace {
+
+Scenario paper_scenario(const char* name = "paper/straight-weak") { return load_scenario(name); }
+
+void BM_PlantRk4Step(benchmark::State& st) {
+  const Scenario s = paper_scenario();
+  VesselState x{0, 10, 0.3, 1.0, 0.1, 0.05};
+  const Wrench tau{80.0, 5.0};
+  double t = 0.0;
+  for (auto _ : st) {
+    x = integrate_plant(s.truth, IntegratorMethod::rk4, 1, t, x, tau, 0.01);
+    t += 0.01;
+    benchmark::DoNotOptimize(x);
+  }
+}
+BENCHMARK(BM_PlantRk4Step);
+
+/// One controller update on measurements that move like a real run's.
+void controller_update(benchmark::State& st, const char* type) {
+  const Scenario s = paper_scenario();
+  auto c = make_controller(s, type);
+  Measurement m{0, 0, 10, 0, 1.0, 0.0, 0.0};
+  c->reset(m);
+  long k = 0;
+  for (auto _ : st) {
+    m.t = k * 0.01;
+    m.x += 0.007;
+    m.y += 0.007;
+    m.psi = 0.78 + 0.01 * ((k & 15) - 8);
+    benchmark::DoNotOptimize(c->update(m));
+    ++k;
+  }
+}
+void BM_UpdateLosPid(benchmark::State& st) { controller_update(st, "los-pid"); }
+void BM_UpdateAftc(benchmark::State& st) { controller_update(st, "aftc"); }
+void BM_UpdateAnnc(benchmark::State& st) { controller_update(st, "annc"); }
+BENCHMARK(BM_UpdateLosPid);
+BENCHMARK(BM_UpdateAftc);
+BENCHMARK(BM_UpdateAnnc);
+
+/// A whole 200 s paper scenario at h = 0.01 s (20,001 periods, RK4, recording every 10th).
+void whole_scenario(benchmark::State& st, const char* type) {
+  const Scenario s = paper_scenario();
+  for (auto _ : st) {
+    RunArtifacts r = run_scenario(s, type);
+    benchmark::DoNotOptimize(r.result.metrics.iea_ye);
+  }
+  st.counters["periods"] = static_cast<double>(s.loop.periods() + 1);
+  st.counters["ns_per_period"] = benchmark::Counter(
+      static_cast<double>(s.loop.periods() + 1), benchmark::Counter::kIsIterationInvariantRate |
+                                                     benchmark::Counter::kInvert);
+}
+void BM_Scenario200sLosPid(benchmark::State& st) { whole_scenario(st, "los-pid"); }
+void BM_Scenario200sAftc(benchmark::State& st) { whole_scenario(st, "aftc"); }
+void BM_Scenario200sAnnc(benchmark::State& st) { whole_scenario(st, "annc"); }
+BENCHMARK(BM_Scenario200sLosPid)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Scenario200sAftc)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Scenario200sAnnc)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
 BENCHMARK_MAIN();

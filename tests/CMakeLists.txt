@@ -9,3 +9,10 @@ target_compile_definitions(coxswain_tests PRIVATE
   COXSWAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   COXSWAIN_CLI_PATH="$<TARGET_FILE:coxswain_cli>")
 gtest_discover_tests(coxswain_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+add_test(NAME install_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR}
+                 -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_work
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
