@@ -60,7 +60,7 @@ std::string apply_override(YAML::Node root, const std::string& assignment, std::
         return "";
       }
       YAML::Node child = node[idx];
-      node = child;
+      node.reset(child);  // rebind (operator= would overwrite the node's content)
       continue;
     }
     if (node.IsScalar()) return "--set " + key + ": '" + parts[i - 1] + "' holds a value, not keys";
@@ -71,9 +71,9 @@ std::string apply_override(YAML::Node root, const std::string& assignment, std::
     YAML::Node child = node[p];
     if (!child.IsDefined() || child.IsNull()) {
       node[p] = YAML::Node(YAML::NodeType::Map);
-      child = node[p];
+      child.reset(node[p]);
     }
-    node = child;
+    node.reset(child);
   }
   return "";
 }

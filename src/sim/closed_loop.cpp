@@ -47,65 +47,87 @@ const char* out_of_bounds(const VesselState& s, const DivergenceBounds& b) {
 
 }  // namespace
 
+ClosedLoop::ClosedLoop(const LoopConfig& cfg, const PlantTruth& truth, const VesselState& initial,
+                       Controller& controller, Recorder* recorder, RunMonitor* monitor)
+    : cfg_(cfg),
+      truth_(truth),
+      controller_(controller),
+      recorder_(recorder),
+      monitor_(monitor),
+      metrics_(cfg.metrics, cfg.control_period),
+      state_(initial),
+      n_(cfg.periods()) {
+  state_.psi = wrap_to_pi(state_.psi);
+  controller_.reset(Measurement{0.0, state_.x, state_.y, state_.psi, state_.u, state_.v, state_.r});
+}
+
+bool ClosedLoop::step() {
+  if (done_) return false;
+  const VesselState& s = state_;
+  const double t = k_ * cfg_.control_period;  // exact multiples: no drift over long runs
+  const Measurement meas{t, s.x, s.y, s.psi, s.u, s.v, s.r};
+  const Wrench cmd = controller_.update(meas);
+  const Wrench applied = saturate(cmd, truth_.limits);  // eq. (6)
+  const GuidanceOutput& g = controller_.guidance();
+  metrics_.add(t, g.x_e, g.y_e, cmd, applied);
+  result_.fault_periods += controller_.fault();
+  double v_mon = 0.0;
+  if (monitor_) {
+    v_mon = monitor_->evaluate(t, s, controller_, truth_);
+    if (k_ == 0) mon_.initial = v_mon;
+    mon_.finite = mon_.finite && std::isfinite(v_mon);
+    mon_.max = std::max(mon_.max, v_mon);
+    if (2 * k_ >= n_) mon_.max_last_half = std::max(mon_.max_last_half, v_mon);
+    mon_.final = v_mon;
+  }
+  if (recorder_ && k_ % cfg_.record_every == 0) {
+    const BodyForce d = truth_.disturbance(t);
+    const PathPoint p = evaluate(controller_.context().path, g.theta);
+    const auto signals = controller_.signal_values();
+    double* row = recorder_->next_row();
+    const double base[] = {t,         s.x,       s.y,           s.psi,         s.u,
+                           s.v,       s.r,       g.x_e,         g.y_e,         g.psi_d,
+                           g.theta,   cmd.tau_u, cmd.tau_r,     applied.tau_u, applied.tau_r,
+                           d.u,       d.v,       d.r,           std::atan2(s.v, s.u),
+                           controller_.fault() ? 1.0 : 0.0,     p.x,           p.y};
+    std::copy(std::begin(base), std::end(base), row);
+    std::copy(signals.begin(), signals.end(), row + std::size(base));
+    if (monitor_) row[std::size(base) + signals.size()] = v_mon;
+  }
+  result_.t_end = t;
+  result_.final_state = s;
+  if (k_ == n_) {
+    done_ = true;
+    return false;
+  }
+  VesselState next = integrate_plant(truth_, cfg_.integrator, cfg_.substeps, t, s, applied,
+                                     cfg_.control_period);
+  next.psi = wrap_to_pi(next.psi);
+  if (const char* why = out_of_bounds(next, cfg_.bounds)) {
+    result_.status = RunStatus::diverged;
+    result_.reason = why;
+    result_.diverged_state = next;
+    done_ = true;
+    return false;
+  }
+  state_ = next;
+  ++k_;
+  return true;
+}
+
+RunResult ClosedLoop::finish() {
+  if (recorder_) recorder_->flush();
+  result_.metrics = metrics_.result();
+  if (monitor_) result_.monitor = mon_;
+  return result_;
+}
+
 RunResult simulate(const LoopConfig& cfg, const PlantTruth& truth, const VesselState& initial,
                    Controller& controller, Recorder* recorder, RunMonitor* monitor) {
-  RunResult result;
-  const double h = cfg.control_period;
-  const long n = cfg.periods();
-  MetricsAccumulator metrics(cfg.metrics, h);
-  VesselState s = initial;
-  s.psi = wrap_to_pi(s.psi);
-  const auto signals = controller.signal_values();
-  const std::size_t n_base = base_columns().size();
-  MonitorSummary mon;
-
-  controller.reset(Measurement{0.0, s.x, s.y, s.psi, s.u, s.v, s.r});
-  for (long k = 0; k <= n; ++k) {
-    const double t = k * h;  // exact multiples: no drift over long runs
-    const Measurement meas{t, s.x, s.y, s.psi, s.u, s.v, s.r};
-    const Wrench cmd = controller.update(meas);
-    const Wrench applied = saturate(cmd, truth.limits);  // eq. (6)
-    const GuidanceOutput& g = controller.guidance();
-    metrics.add(t, g.x_e, g.y_e, cmd, applied);
-    result.fault_periods += controller.fault();
-    double v_mon = 0.0;
-    if (monitor) {
-      v_mon = monitor->evaluate(t, s, controller, truth);
-      if (k == 0) mon.initial = v_mon;
-      mon.finite = mon.finite && std::isfinite(v_mon);
-      mon.max = std::max(mon.max, v_mon);
-      if (2 * k >= n) mon.max_last_half = std::max(mon.max_last_half, v_mon);
-      mon.final = v_mon;
-    }
-    if (recorder && k % cfg.record_every == 0) {
-      const BodyForce d = truth.disturbance(t);
-      const PathPoint p = evaluate(controller.context().path, g.theta);
-      double* row = recorder->next_row();
-      const double base[] = {t,       s.x,         s.y,         s.psi,  s.u,  s.v,
-                             s.r,     g.x_e,       g.y_e,       g.psi_d, g.theta,
-                             cmd.tau_u, cmd.tau_r, applied.tau_u, applied.tau_r,
-                             d.u,     d.v,         d.r,         std::atan2(s.v, s.u),
-                             controller.fault() ? 1.0 : 0.0, p.x, p.y};
-      std::copy(std::begin(base), std::end(base), row);
-      std::copy(signals.begin(), signals.end(), row + n_base);
-      if (monitor) row[n_base + signals.size()] = v_mon;
-    }
-    result.t_end = t;
-    result.final_state = s;
-    if (k == n) break;
-    VesselState next = integrate_plant(truth, cfg.integrator, cfg.substeps, t, s, applied, h);
-    next.psi = wrap_to_pi(next.psi);
-    if (const char* why = out_of_bounds(next, cfg.bounds)) {
-      result.status = RunStatus::diverged;
-      result.reason = why;
-      break;
-    }
-    s = next;
+  ClosedLoop loop(cfg, truth, initial, controller, recorder, monitor);
+  while (loop.step()) {
   }
-  if (recorder) recorder->flush();
-  result.metrics = metrics.result();
-  if (monitor) result.monitor = mon;
-  return result;
+  return loop.finish();
 }
 
 }  // namespace coxswain

@@ -51,7 +51,8 @@ struct RunResult {
   RunStatus status = RunStatus::ok;
   std::string reason;       // why it diverged
   double t_end = 0.0;       // time of the last completed period (s)
-  VesselState final_state;  // last finite state
+  VesselState final_state;  // last state inside the bounds
+  VesselState diverged_state;  // the first state outside them (when diverged)
   Metrics metrics;
   long fault_periods = 0;   // periods in which the controller raised its fault flag
   std::optional<MonitorSummary> monitor;
@@ -64,8 +65,36 @@ const std::vector<std::string>& base_columns();
 std::vector<std::string> record_columns(const Controller& c, const RunMonitor* monitor);
 std::size_t record_capacity(const LoopConfig& cfg);
 
-/// Runs the loop from `initial` at t = 0. The recorder must have been built with
-/// record_columns(controller, monitor). Allocates nothing after set-up.
+/// The closed loop as a stepper, for callers that drive it period by period (benchmarks, a
+/// visualiser, a hardware-in-the-loop shell). The recorder must have been built with
+/// record_columns(controller, monitor). Allocates nothing after construction.
+class ClosedLoop {
+ public:
+  ClosedLoop(const LoopConfig& cfg, const PlantTruth& truth, const VesselState& initial,
+             Controller& controller, Recorder* recorder = nullptr, RunMonitor* monitor = nullptr);
+  /// One control period: measure, control, saturate, record, integrate. Returns false when the
+  /// run is over (the last period done, or diverged).
+  bool step();
+  /// Flushes the recorder and returns the result.
+  RunResult finish();
+  const VesselState& state() const { return state_; }
+  long period() const { return k_; }
+
+ private:
+  const LoopConfig& cfg_;
+  const PlantTruth& truth_;
+  Controller& controller_;
+  Recorder* recorder_;
+  RunMonitor* monitor_;
+  MetricsAccumulator metrics_;
+  VesselState state_;
+  RunResult result_;
+  MonitorSummary mon_;
+  long k_ = 0, n_ = 0;
+  bool done_ = false;
+};
+
+/// Runs the loop from `initial` at t = 0 to the end (ClosedLoop stepped until done).
 RunResult simulate(const LoopConfig& cfg, const PlantTruth& truth, const VesselState& initial,
                    Controller& controller, Recorder* recorder, RunMonitor* monitor = nullptr);
 

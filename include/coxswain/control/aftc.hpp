@@ -1,0 +1,247 @@
+#pragma once
+// AFTC: the paper's adaptive finite-time controller (Secs. 3-4), built from separately usable
+// components, each integrated by forward Euler once per control period h:
+//
+//   guidance   IALOS, eqs. (7)-(19)                                    guidance/ialos.hpp
+//   observer   FCDO on the nominal model, eqs. (26)-(33)               observer/fcdo.hpp
+//   filters    TD3 (47) for psi_d, TD2 (48) for vartheta = U delta y_e
+//   filter/tracking_differentiator.hpp network    single parameter Theta_hat, eqs. (44)-(46), (51),
+//   (60)-(64)
+//                                                                      control/single_parameter_nn.hpp
+//   saturation finite-time auxiliary systems, eqs. (52)-(53), (65)-(66)
+//   control/auxiliary_system.hpp laws       yaw: eqs. (34)-(38), (49), (54); surge: eqs. (55),
+//   (61), (67)    this class
+//
+// The controller knows the path, the NOMINAL model, its own actuator limits and h (the
+// ControllerContext) and, per period, a Measurement: nothing of the simulated truth (no true
+// disturbance, deviation or sideslip) is reachable through its interface. update() returns the
+// commanded (unsaturated) input; Delta_tau = sat(cmd) - cmd with ctx.limits drives the auxiliary
+// systems and the applied sat(cmd) drives the FCDO.
+//
+// Order inside update(): guidance outputs from the current states -> FCDO d_hat from the current
+// p_hat -> delta, vartheta -> TD (or filter) outputs -> laws -> command -> Delta_tau -> then every
+// state advanced by forward Euler (TDs, FCDO with the applied tau, Theta_hats, zetas, IALOS).
+// Equation by equation, with every decision where the paper is wrong or silent:
+// docs/equations.md.
+#include <array>
+#include <cstddef>
+#include <string>
+
+#include "coxswain/control/auxiliary_system.hpp"
+#include "coxswain/control/controller.hpp"
+#include "coxswain/control/single_parameter_nn.hpp"
+#include "coxswain/core/params.hpp"
+#include "coxswain/filter/tracking_differentiator.hpp"
+#include "coxswain/guidance/ialos.hpp"
+#include "coxswain/observer/fcdo.hpp"
+
+namespace coxswain {
+
+/// Parameters with the paper's names; defaults are the Sec. 6.1.1 values where the paper gives
+/// them, otherwise the choices of docs/equations.md ("Choices where the paper is silent").
+struct AftcParams {
+  // Guidance, eqs. (17)-(19).
+  double k_beta = 6.0;  // sideslip adaptation gain (1/s), eq. (18)
+  double Delta = 10.0;  // look-ahead distance (m), eq. (17)
+  double k_s = 10.0;    // along-track gain (1/s), eq. (19)
+
+  // Yaw, eqs. (38), (51)-(54).
+  double k_psi = 12.0;      // heading error gain (1/s), eq. (38)
+  double k_r = 10.0;        // yaw-rate error gain (N m s), eq. (54)
+  double c_r = 0.83;        // network gain, eqs. (51), (54)
+  double sigma_r = 0.001;   // leakage of Theta_r_hat (1/s), eq. (51)
+  double k_zeta_r = 0.01;   // auxiliary gain in the yaw law (1/(kg m^2 s)), eq. (54)
+  double k_zeta_r1 = 1.0;   // linear decay of zeta_r (1/s), eq. (52)
+  double k_zeta_r0 = 0.01;  // square-root gain of zeta_r ((N m)^1/2 s^-1/2), eq. (52)
+  double eps_r = 0.01;      // eps of S(zeta_r) (N m s), eq. (53)
+
+  // Surge, eqs. (55), (64)-(67).
+  double k_u = 25.0;        // surge error gain (N s/m), eq. (67)
+  double c_u = 0.95;        // network gain, eqs. (64), (67)
+  double sigma_u = 0.001;   // leakage of Theta_u_hat (1/s), eq. (64)
+  double k_zeta_u = 0.01;   // auxiliary gain in the surge law (1/(kg s)), eq. (67)
+  double k_zeta_u1 = 1.0;   // linear decay of zeta_u (1/s), eq. (65)
+  double k_zeta_u0 = 0.01;  // square-root gain of zeta_u (N^1/2 s^-1/2), eq. (65)
+  double eps_u = 0.01;      // eps of S(zeta_u) (N s), eq. (66)
+
+  // Initial estimates.
+  double Theta_r_hat0 = 0.0;  // Theta_r_hat(0) >= 0, eq. (51): no prior knowledge of deviation
+  double Theta_u_hat0 = 0.0;  // Theta_u_hat(0) >= 0, eq. (64)
+  double beta_hat0 = 0.0;     // beta_hat(0) (rad), eq. (18)
+
+  Td3Params td3;    // iota1, a1, a2, a3 of eq. (47)
+  Td2Params td2;    // iota2, a4, a5 of eq. (48)
+  FcdoParams fcdo;  // D1, D2, gamma, d_bar, boundary layer of eqs. (28)-(29)
+
+  // Options and ablation switches.
+  std::string beta_source = "estimate";  // beta in delta (eq. 24): "estimate" | "measured"
+  bool use_fcdo = true;                  // false: d_hat = 0
+  bool use_nn = true;                    // false: no network term, Theta_hat frozen at 0
+  bool finite_time_aux = true;           // false: k_zeta0 terms dropped (linear auxiliary systems)
+  std::string differentiator = "td";     // "td" (eqs. 47-48) | "first_order" (ablation)
+  double filter_time_constant = 0.05;    // T of the first-order replacement (s), >= h
+};
+
+template <class V>
+void visit_params(V& v, AftcParams& p) {
+  const Range pos = Range::positive(), nonneg = Range::nonnegative();
+  v.number("k_beta", p.k_beta, pos, "1/s", "sideslip adaptation gain, eq. (18)");
+  v.number("Delta", p.Delta, pos, "m", "look-ahead distance, eq. (17)");
+  v.number("k_s", p.k_s, pos, "1/s", "along-track gain of the path variable, eq. (19)");
+  v.number("k_psi", p.k_psi, pos, "1/s", "heading error gain, eq. (38)");
+  v.number("k_r", p.k_r, pos, "N m s", "yaw-rate error gain, eq. (54)");
+  v.number("c_r", p.c_r, pos, "-", "yaw network gain, eqs. (51), (54)");
+  v.number("sigma_r", p.sigma_r, nonneg, "1/s", "leakage of Theta_r_hat, eq. (51)");
+  v.number("k_zeta_r", p.k_zeta_r, nonneg, "1/(kg m^2 s)", "auxiliary gain in the yaw law, (54)");
+  v.number("k_zeta_r1", p.k_zeta_r1, pos, "1/s", "linear decay of zeta_r, eq. (52)");
+  v.number("k_zeta_r0", p.k_zeta_r0, nonneg, "(N m)^0.5/s^0.5",
+           "square-root (finite-time) gain of zeta_r, eq. (52)");
+  v.number("k_u", p.k_u, pos, "N s/m", "surge error gain, eq. (67)");
+  v.number("c_u", p.c_u, pos, "-", "surge network gain, eqs. (64), (67)");
+  v.number("sigma_u", p.sigma_u, nonneg, "1/s", "leakage of Theta_u_hat, eq. (64)");
+  v.number("k_zeta_u", p.k_zeta_u, nonneg, "1/(kg s)", "auxiliary gain in the surge law, (67)");
+  v.number("k_zeta_u1", p.k_zeta_u1, pos, "1/s", "linear decay of zeta_u, eq. (65)");
+  v.number("k_zeta_u0", p.k_zeta_u0, nonneg, "N^0.5/s^0.5",
+           "square-root (finite-time) gain of zeta_u, eq. (65)");
+  v.number("gamma", p.fcdo.gamma, Range::open(0.0, 1.0), "-", "FCDO power, eqs. (28)-(29)");
+  v.number("eps_r", p.eps_r, pos, "N m s", "smoothing width of S(zeta_r), eq. (53)");
+  v.number("eps_u", p.eps_u, pos, "N s", "smoothing width of S(zeta_u), eq. (66)");
+  v.number("Theta_r_hat0", p.Theta_r_hat0, nonneg, "-", "initial Theta_r_hat, eq. (51)");
+  v.number("Theta_u_hat0", p.Theta_u_hat0, nonneg, "-", "initial Theta_u_hat, eq. (64)");
+  v.number("beta_hat0", p.beta_hat0, Range::open(-1.5707963267948966, 1.5707963267948966), "rad",
+           "initial sideslip estimate, eq. (18)");
+  v.number("iota1", p.td3.iota, pos, "rad/s", "bandwidth of the third-order TD, eq. (47)");
+  v.number("a1", p.td3.a1, pos, "-", "TD3 coefficient, eq. (47); a3 a2 > a1");
+  v.number("a2", p.td3.a2, pos, "-", "TD3 coefficient, eq. (47)");
+  v.number("a3", p.td3.a3, pos, "-", "TD3 coefficient, eq. (47)");
+  v.number("iota2", p.td2.iota, pos, "rad/s", "bandwidth of the second-order TD, eq. (48)");
+  v.number("a4", p.td2.a4, pos, "-", "TD2 coefficient, eq. (48)");
+  v.number("a5", p.td2.a5, pos, "-", "TD2 coefficient, eq. (48)");
+  v.number("D1_u", p.fcdo.D1[0], pos, "1/s", "FCDO linear gain, surge, eq. (28)");
+  v.number("D1_v", p.fcdo.D1[1], pos, "1/s", "FCDO linear gain, sway, eq. (28)");
+  v.number("D1_r", p.fcdo.D1[2], pos, "1/s", "FCDO linear gain, yaw, eq. (28)");
+  v.number("D2_u", p.fcdo.D2[0], pos, "N^0.4/s^0.6", "FCDO power gain, surge, eq. (28)");
+  v.number("D2_v", p.fcdo.D2[1], pos, "N^0.4/s^0.6", "FCDO power gain, sway, eq. (28)");
+  v.number("D2_r", p.fcdo.D2[2], pos, "(N m)^0.4/s^0.6", "FCDO power gain, yaw, eq. (28)");
+  v.number("d_bar_u", p.fcdo.d_bar[0], nonneg, "N", "FCDO sign gain (bound), surge, eq. (28)");
+  v.number("d_bar_v", p.fcdo.d_bar[1], nonneg, "N", "FCDO sign gain (bound), sway, eq. (28)");
+  v.number("d_bar_r", p.fcdo.d_bar[2], nonneg, "N m", "FCDO sign gain (bound), yaw, eq. (28)");
+  v.number("fcdo_boundary_layer", p.fcdo.boundary_layer, nonneg, "N s",
+           "0: the paper's sign(); > 0: sign replaced by a linear layer of this width (errata)");
+  v.choice("beta_source", p.beta_source, {"estimate", "measured"},
+           "beta in delta of eq. (24): the IALOS estimate or atan2(v, u) of the measurement");
+  v.flag("use_fcdo", p.use_fcdo, "ablation: FCDO on/off (off: d_hat = 0)");
+  v.flag("use_nn", p.use_nn, "ablation: single-parameter network on/off");
+  v.flag("finite_time_aux", p.finite_time_aux,
+         "ablation: finite-time (on) or linear (off, k_zeta0 = 0) auxiliary systems");
+  v.choice("differentiator", p.differentiator, {"td", "first_order"},
+           "derivatives of psi_d and vartheta: TDs of eqs. (47)-(48) or first-order filters");
+  v.number("filter_time_constant", p.filter_time_constant, pos, "s",
+           "time constant of the first-order replacement of the TDs; >= control period");
+}
+
+/// Throws std::invalid_argument naming the first field outside its range (the ranges of
+/// visit_params), an unknown choice, or TD coefficients that are not Hurwitz (a3 a2 <= a1).
+void validate(const AftcParams& p);
+
+/// Every state the controller integrates. Only the differentiator selected by `differentiator`
+/// moves; the other keeps its reset value.
+struct AftcState {
+  IalosState guidance;             // theta, beta_hat, psi_d_unwrapped
+  Td3State td3;                    // v1, v2, v3 of eq. (47)
+  Td2State td2;                    // v4, v5 of eq. (48)
+  CascadedFilterState psi_filter;  // first-order replacement of TD3
+  double vartheta_filter = 0.0;    // first-order replacement of TD2
+  FcdoState fcdo;                  // p_hat
+  double Theta_r_hat = 0.0;        // eq. (51)
+  double Theta_u_hat = 0.0;        // eq. (64)
+  double zeta_r = 0.0;             // eq. (52) (N m s)
+  double zeta_u = 0.0;             // eq. (65) (N s)
+};
+
+/// One update's intermediate quantities, all from the states at its start (so they match the
+/// measurement it was given). Read by the Lyapunov monitor and by tests.
+struct AftcStep {
+  AftcState state;         // the states the update started from
+  IalosOutput guidance;    // eqs. (7)-(19)
+  FcdoEstimate fcdo;       // eqs. (27), (29); zero when use_fcdo is off
+  Derivative2 psi_dc;      // psi_dc, its rate and acceleration (unwrapped), eq. (47)
+  Derivative1 vartheta_c;  // vartheta_c and its rate, eq. (48)
+  double beta = 0.0;       // the beta used in delta (beta_hat or atan2(v, u))
+  double psi_tilde = 0.0;  // eq. (34), wrapped
+  double delta = 0.0;      // eq. (24)
+  double vartheta = 0.0;   // U delta y_e
+  double r_d = 0.0;        // eq. (38)
+  double r_d_dot = 0.0;    // eq. (49)
+  double r_tilde = 0.0;    // eq. (37)
+  double u_tilde = 0.0;    // eq. (55)
+  double phi_r = 0.0;      // eq. (45)
+  double phi_u = 0.0;      // eq. (61)
+  Wrench command;          // eqs. (54), (67)
+  Wrench delta_tau;        // sat(command) - command with ctx.limits, eq. (6)
+};
+
+class AftcController final : public Controller {
+ public:
+  /// Throws std::invalid_argument for invalid params (validate()) or a control period at which a
+  /// forward-Euler component would be unstable (TD, FCDO, auxiliary system, leakage, filter).
+  AftcController(ControllerContext ctx, AftcParams params);
+
+  const char* type() const override { return "aftc"; }
+  void reset(const Measurement& m) override;
+  /// The commanded tau for measurement m. A non-finite measurement, or a non-finite result
+  /// (only for absurd finite inputs), returns safe_command(), raises fault() and leaves every
+  /// state as it was. Allocates nothing.
+  Wrench update(const Measurement& m) override;
+
+  /// The states now: what the next update starts from.
+  const AftcState& state() const { return state_; }
+  /// The last update: its starting states and intermediate quantities.
+  const AftcStep& last_step() const { return last_; }
+  const AftcParams& params() const { return params_; }
+
+  /// Indices into signal_values(), in declaration order (CSV column names in docs/equations.md).
+  enum Signal : std::size_t {
+    kPsiDc,
+    kBetaHat,
+    kDuHat,
+    kDvHat,
+    kDrHat,
+    kThetaUHat,
+    kThetaRHat,
+    kZetaU,
+    kZetaR,
+    kRd,
+    kPsiTilde,
+    kRTilde,
+    kUTilde,
+    kVarthetaC,
+    kDelta,
+    kSignalCount
+  };
+
+ private:
+  enum class BetaSource { estimate, measured };
+  enum class Differentiator { td, first_order };
+
+  AftcState collect() const;
+  void restore(const AftcState& s);
+  /// Guidance, FCDO estimate, psi_tilde, delta, vartheta of measurement m (no side effect).
+  void front_end(const Measurement& m, AftcStep& st) const;
+
+  AftcParams params_;
+  BetaSource beta_source_;
+  Differentiator differentiator_;
+  Ialos ialos_;
+  TrackingDifferentiator3 td3_;
+  TrackingDifferentiator2 td2_;
+  CascadedDerivativeFilter psi_filter_;
+  FirstOrderDerivativeFilter vartheta_filter_;
+  Fcdo fcdo_;
+  SingleParameterEstimator theta_r_, theta_u_;
+  FiniteTimeAuxiliary zeta_r_, zeta_u_;
+  AftcState state_;
+  AftcStep last_;
+};
+
+}  // namespace coxswain

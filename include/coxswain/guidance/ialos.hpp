@@ -1,0 +1,76 @@
+#pragma once
+// IALOS guidance of the paper's Sec. 3, eqs. (7)-(19):
+//   path frame, x_e, y_e                        eqs. (7)-(10)  (path_frame)
+//   psi_d = gamma_p - atan(y_e / Delta + beta_hat)                        eq. (17) corrected
+//   beta_hat' = k_beta (U y_e Delta / sqrt(Delta^2 + (y_e + Delta beta_hat)^2) - beta_hat)  (18)
+//   theta'    = (U cos(psi - gamma_p) + k_s x_e) / |p'(theta)|                             (19)
+// The states (theta, beta_hat) are integrated by forward Euler once per control period: step()
+// computes every output from the states at the start of the period, then advances them.
+// psi_d is reported wrapped to (-pi, pi] and unwrapped (continuous across the +-pi crossing of
+// gamma_p, errata) for the tracking differentiator.
+#include "coxswain/core/types.hpp"
+#include "coxswain/guidance/path_frame.hpp"
+#include "coxswain/path/path.hpp"
+
+namespace coxswain {
+
+struct IalosParams {
+  double Delta = 10.0;  // look-ahead distance Delta (m), > 0, eq. (17)
+  double k_beta = 6.0;  // sideslip adaptation gain k_beta (1/s), > 0, eq. (18)
+  double k_s = 10.0;    // along-track gain k_s (1/s), > 0, eq. (19)
+};
+
+struct IalosState {
+  double theta = 0.0;            // path variable (unit of the path's parameter)
+  double beta_hat = 0.0;         // sideslip estimate (rad)
+  double psi_d_unwrapped = 0.0;  // psi_d of the last step, unwrapped (rad); after reset, the
+                                 // reference the first psi_d is unwrapped against
+};
+
+/// Everything at the start of one period. Units: rad, rad/s, m, m/s, path-parameter units.
+struct IalosOutput {
+  double theta = 0.0;            // path variable used (state at the start of the period)
+  double beta_hat = 0.0;         // sideslip estimate used (rad)
+  double gamma_p = 0.0;          // path course, eq. (9)
+  double gamma_p_dot = 0.0;      // d gamma_p / d theta * theta_dot (rad/s)
+  double x_e = 0.0, y_e = 0.0;   // along- and cross-track error, eq. (10)
+  double psi_d = 0.0;            // desired heading, eq. (17), wrapped to (-pi, pi]
+  double psi_d_unwrapped = 0.0;  // the same, continuous from period to period
+  double theta_dot = 0.0;        // eq. (19)
+  double beta_hat_dot = 0.0;     // eq. (18) (rad/s)
+  double U = 0.0;                // speed sqrt(u^2 + v^2) (m/s)
+  double los_norm = 1.0;         // sqrt(Delta^2 + (y_e + Delta beta_hat)^2) (m), eqs. (18)-(25)
+};
+
+class Ialos {
+ public:
+  /// Throws std::invalid_argument naming the field for a parameter out of range.
+  Ialos(Path path, IalosParams p);
+
+  /// theta0 (e.g. initial_theta(path, x, y)), beta_hat0, and the heading the first psi_d is
+  /// unwrapped against (the vessel heading is a natural choice).
+  void reset(double theta0, double beta_hat0, double psi_reference);
+  /// Outputs from the current states (no side effect).
+  IalosOutput evaluate(const Measurement& m) const;
+  /// Forward-Euler update of (theta, beta_hat) with the rates of `out`, and records
+  /// out.psi_d_unwrapped as the next unwrapping reference.
+  void advance(const IalosOutput& out, double h);
+  /// evaluate(), then advance().
+  IalosOutput step(const Measurement& m, double h) {
+    const IalosOutput o = evaluate(m);
+    advance(o, h);
+    return o;
+  }
+
+  const IalosState& state() const { return s_; }
+  void set_state(const IalosState& s) { s_ = s; }
+  const IalosParams& params() const { return p_; }
+  const Path& path() const { return path_; }
+
+ private:
+  Path path_;
+  IalosParams p_;
+  IalosState s_;
+};
+
+}  // namespace coxswain

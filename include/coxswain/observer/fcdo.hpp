@@ -1,0 +1,83 @@
+#pragma once
+// Finite-time convergent disturbance observer (FCDO), eqs. (26)-(33), on the NOMINAL model
+//   M nu' + C(nu) nu + D nu = tau + d,                                          eq. (26)
+// M = diag(m11, m22, m33), D = diag(d11, d22, d33) and, for the diagonal model of eq. (4),
+// C(nu) nu = [-m22 v r, m11 u r, (m22 - m11) u v]. With p = M nu and p_tilde = p_hat - p (27):
+//   d_hat     = -D1 p_tilde - D2 |p_tilde|^gamma sign(p_tilde) - d_bar sign(p_tilde)    eq. (29)
+//   p_hat'    = tau - C(nu) nu - D nu + d_hat                                     eqs. (28)-(29)
+// element-wise. tau = [tau_u, 0, tau_r] must be the APPLIED (saturated) input (errata).
+//
+// What d_hat estimates: everything the nominal model does not explain. On a plant with the model
+// deviation of Remark 1 (f_bar = (1 + k) f) that is d + M k f, so the FCDO also absorbs the
+// deviation the single-parameter network of eqs. (44)-(46) is meant for (docs/equations.md).
+//
+// Discrete time: one forward-Euler step per control period, d_hat from the p_hat at the start of
+// the period. The sign term then chatters at the control rate with |p_tilde| inside a band of
+// order h (d_bar + |d|) (docs/equations.md derives the band). boundary_layer > 0 is a documented
+// option (errata), not the paper's form: sign(p_tilde) becomes clamp(p_tilde / boundary_layer,
+// -1, 1), which removes the chattering at the price of a linear (not finite-time) inner layer.
+#include <array>
+
+#include "coxswain/core/types.hpp"
+#include "coxswain/vessel/vessel_model.hpp"
+
+namespace coxswain {
+
+/// Gains per axis, index 0 = surge (u), 1 = sway (v), 2 = yaw (r).
+struct FcdoParams {
+  std::array<double, 3> D1{10.0, 10.0, 10.0};   // linear gain D1 (1/s), > 0; h D1 < 1
+  std::array<double, 3> D2{2.0, 2.0, 2.0};      // power gain D2 (N^(1-gamma) s^-gamma), > 0
+  double gamma = 0.6;                           // power 0 < gamma < 1 (Sec. 6.1.1)
+  std::array<double, 3> d_bar{20.0, 5.0, 7.0};  // sign gain = disturbance bound (N, N, N m), >= 0
+  double boundary_layer = 0.0;  // 0: the paper's sign(); > 0: clamp(p_tilde / bl) (N s)
+};
+
+/// p_hat = estimate of p = M nu (N s, N s, N m s).
+struct FcdoState {
+  double p_u = 0.0, p_v = 0.0, p_r = 0.0;
+};
+
+struct FcdoEstimate {
+  BodyForce d_hat;    // eq. (29) (N, N, N m)
+  BodyForce p_tilde;  // eq. (27) (N s, N s, N m s)
+};
+
+class Fcdo {
+ public:
+  /// Throws std::invalid_argument naming the field for a gain out of range.
+  Fcdo(const VesselParams& nominal, FcdoParams p);
+
+  /// Throws std::invalid_argument when forward Euler at period h would not keep the observer
+  /// well behaved: h D1 < 1 per axis, and with a boundary layer h (D1 + d_bar / bl) < 1.
+  static void check_period(const FcdoParams& p, double h);
+
+  /// p_hat = M nu: p_tilde = 0, d_hat = 0.
+  void reset(double u, double v, double r);
+  /// d_hat of eq. (29) from the current p_hat and the measured nu.
+  FcdoEstimate estimate(double u, double v, double r) const;
+  /// One forward-Euler step of p_hat' (eq. 28 with 29) over h with the APPLIED input.
+  void advance(double u, double v, double r, const Wrench& tau_applied, double h);
+  /// estimate(), then advance().
+  FcdoEstimate step(double u, double v, double r, const Wrench& tau_applied, double h) {
+    const FcdoEstimate e = estimate(u, v, r);
+    advance(u, v, r, tau_applied, h);
+    return e;
+  }
+
+  /// C(nu) nu + D nu of the nominal model, eq. (26) (N, N, N m).
+  BodyForce coriolis_damping(double u, double v, double r) const;
+
+  const FcdoState& state() const { return s_; }
+  void set_state(const FcdoState& s) { s_ = s; }
+  const FcdoParams& params() const { return p_; }
+  const VesselParams& nominal() const { return m_; }
+
+ private:
+  double gain(int axis, double p_tilde) const;  // -d_hat_i as a function of p_tilde_i
+
+  VesselParams m_;
+  FcdoParams p_;
+  FcdoState s_;
+};
+
+}  // namespace coxswain

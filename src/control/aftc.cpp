@@ -1,0 +1,281 @@
+#include "coxswain/control/aftc.hpp"
+
+#include <cmath>
+#include <initializer_list>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "coxswain/core/math.hpp"
+
+namespace coxswain {
+namespace {
+
+/// visit_params() visitor that throws on the first value outside its range.
+struct RangeChecker {
+  void number(const char* key, double& x, Range range, const char*, const char*) const {
+    if (!range.contains(x))
+      throw std::invalid_argument(std::string(key) + " must be " + range.describe() + " (got " +
+                                  std::to_string(x) + ")");
+  }
+  void flag(const char*, bool&, const char*) const {}
+  void choice(const char* key, std::string& x, std::initializer_list<const char*> allowed,
+              const char*) const {
+    std::string list;
+    for (const char* a : allowed) {
+      if (x == a) return;
+      list += list.empty() ? a : std::string(", ") + a;
+    }
+    throw std::invalid_argument(std::string(key) + " must be one of: " + list + " (got '" + x +
+                                "')");
+  }
+};
+
+AftcParams validated(AftcParams p) {
+  validate(p);
+  return p;
+}
+
+bool finite(double x) {
+  return std::isfinite(x);
+}
+
+bool finite(const AftcState& s) {
+  return finite(s.guidance.theta) && finite(s.guidance.beta_hat) &&
+         finite(s.guidance.psi_d_unwrapped) && finite(s.td3.v1) && finite(s.td3.v2) &&
+         finite(s.td3.v3) && finite(s.td2.v4) && finite(s.td2.v5) && finite(s.psi_filter.x1) &&
+         finite(s.psi_filter.x2) && finite(s.vartheta_filter) && finite(s.fcdo.p_u) &&
+         finite(s.fcdo.p_v) && finite(s.fcdo.p_r) && finite(s.Theta_r_hat) &&
+         finite(s.Theta_u_hat) && finite(s.zeta_r) && finite(s.zeta_u);
+}
+
+AuxiliaryParams aux_params(double k1, double k0, double eps, bool finite_time) {
+  return {k1, finite_time ? k0 : 0.0, eps};  // ablation: linear system drops the k_zeta0 term
+}
+
+}  // namespace
+
+void validate(const AftcParams& p) {
+  RangeChecker check;
+  AftcParams copy = p;
+  visit_params(check, copy);
+  if (!(p.td3.a3 * p.td3.a2 > p.td3.a1))
+    throw std::invalid_argument("a1, a2, a3 must satisfy a3 * a2 > a1 (TD of eq. (47) Hurwitz)");
+}
+
+AftcController::AftcController(ControllerContext ctx, AftcParams params)
+    : Controller(std::move(ctx)),
+      params_(validated(std::move(params))),
+      beta_source_(params_.beta_source == "measured" ? BetaSource::measured : BetaSource::estimate),
+      differentiator_(params_.differentiator == "first_order" ? Differentiator::first_order
+                                                              : Differentiator::td),
+      ialos_(ctx_.path, IalosParams{params_.Delta, params_.k_beta, params_.k_s}),
+      td3_(params_.td3),
+      td2_(params_.td2),
+      psi_filter_(params_.filter_time_constant),
+      vartheta_filter_(params_.filter_time_constant),
+      fcdo_(ctx_.nominal, params_.fcdo),
+      theta_r_(SingleParameterParams{params_.c_r, params_.sigma_r}),
+      theta_u_(SingleParameterParams{params_.c_u, params_.sigma_u}),
+      zeta_r_(
+          aux_params(params_.k_zeta_r1, params_.k_zeta_r0, params_.eps_r, params_.finite_time_aux)),
+      zeta_u_(aux_params(params_.k_zeta_u1, params_.k_zeta_u0, params_.eps_u,
+                         params_.finite_time_aux)) {
+  const double h = ctx_.control_period;
+  if (!(h > 0.0) || !std::isfinite(h))
+    throw std::invalid_argument("control_period must be a finite number > 0");
+  if (differentiator_ == Differentiator::td) {
+    if (!TrackingDifferentiator3::euler_stable(params_.td3, h))
+      throw std::invalid_argument(
+          "iota1: the TD of eq. (47) is unstable under forward Euler at "
+          "this control period (repeated pole: need iota1 * h < 2)");
+    if (!TrackingDifferentiator2::euler_stable(params_.td2, h))
+      throw std::invalid_argument(
+          "iota2: the TD of eq. (48) is unstable under forward Euler at "
+          "this control period (repeated pole: need iota2 * h < 2)");
+  } else if (!(params_.filter_time_constant >= h)) {
+    throw std::invalid_argument("filter_time_constant must be >= control_period");
+  }
+  if (params_.use_fcdo) Fcdo::check_period(params_.fcdo, h);
+  if (!FiniteTimeAuxiliary::euler_stable(zeta_r_.params(), h))
+    throw std::invalid_argument(
+        "k_zeta_r1, k_zeta_r0, eps_r: need h (k_zeta_r1 + 1.5 k_zeta_r0 / sqrt(eps_r)) < 2");
+  if (!FiniteTimeAuxiliary::euler_stable(zeta_u_.params(), h))
+    throw std::invalid_argument(
+        "k_zeta_u1, k_zeta_u0, eps_u: need h (k_zeta_u1 + 1.5 k_zeta_u0 / sqrt(eps_u)) < 2");
+  if (!(h * params_.sigma_r <= 1.0)) throw std::invalid_argument("sigma_r must be <= 1 / h");
+  if (!(h * params_.sigma_u <= 1.0)) throw std::invalid_argument("sigma_u must be <= 1 / h");
+  declare_signals({"psi_dc", "beta_hat", "d_u_hat", "d_v_hat", "d_r_hat", "Theta_u_hat",
+                   "Theta_r_hat", "zeta_u", "zeta_r", "r_d", "psi_tilde", "r_tilde", "u_tilde",
+                   "vartheta_c", "delta"});
+  state_ = collect();
+  last_.state = state_;
+}
+
+AftcState AftcController::collect() const {
+  AftcState s;
+  s.guidance = ialos_.state();
+  s.td3 = td3_.state();
+  s.td2 = td2_.state();
+  s.psi_filter = psi_filter_.state();
+  s.vartheta_filter = vartheta_filter_.state();
+  s.fcdo = fcdo_.state();
+  s.Theta_r_hat = theta_r_.value();
+  s.Theta_u_hat = theta_u_.value();
+  s.zeta_r = zeta_r_.value();
+  s.zeta_u = zeta_u_.value();
+  return s;
+}
+
+void AftcController::restore(const AftcState& s) {
+  ialos_.set_state(s.guidance);
+  td3_.set_state(s.td3);
+  td2_.set_state(s.td2);
+  psi_filter_.set_state(s.psi_filter);
+  vartheta_filter_.set_state(s.vartheta_filter);
+  fcdo_.set_state(s.fcdo);
+  theta_r_.set_state(s.Theta_r_hat);
+  theta_u_.set_state(s.Theta_u_hat);
+  zeta_r_.set_state(s.zeta_r);
+  zeta_u_.set_state(s.zeta_u);
+}
+
+void AftcController::front_end(const Measurement& m, AftcStep& st) const {
+  const IalosOutput& g = st.guidance = ialos_.evaluate(m);                      // eqs. (7)-(19)
+  st.fcdo = params_.use_fcdo ? fcdo_.estimate(m.u, m.v, m.r) : FcdoEstimate{};  // eq. (29)
+
+  // eq. (34) with the raw psi_d; the TD supplies only its derivatives (docs/equations.md).
+  st.psi_tilde = wrap_to_pi(m.psi - g.psi_d);
+
+  // eq. (24): delta with beta replaced (errata): beta = beta_hat (beta_tilde = 0) or the
+  // measured atan2(v, u). sin(x)/x and (1 - cos x)/x by their series near 0.
+  const double Delta = params_.Delta;
+  st.beta = beta_source_ == BetaSource::measured ? std::atan2(m.v, m.u) : g.beta_hat;
+  const double beta_tilde = st.beta - g.beta_hat;
+  st.delta = (one_minus_cos_over_x(st.psi_tilde) * (g.y_e - Delta * beta_tilde) +
+              sinc(st.psi_tilde) * (Delta + g.y_e * st.beta + Delta * g.beta_hat * st.beta)) /
+             g.los_norm;
+  st.vartheta = g.U * st.delta * g.y_e;  // input of the TD (48)
+}
+
+void AftcController::reset(const Measurement& m) {
+  fault_ = false;
+  Measurement m0 = m;
+  if (!(std::isfinite(m.x) && std::isfinite(m.y) && std::isfinite(m.psi) && std::isfinite(m.u) &&
+        std::isfinite(m.v) && std::isfinite(m.r))) {
+    fault_ = true;  // start from the origin at rest; the first finite update takes over
+    m0 = Measurement{m.t, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  }
+  ialos_.reset(initial_theta(ctx_.path, m0.x, m0.y), params_.beta_hat0, m0.psi);
+  AftcStep st;
+  front_end(m0, st);
+  ialos_.reset(st.guidance.theta, params_.beta_hat0, st.guidance.psi_d_unwrapped);
+  td3_.reset(st.guidance.psi_d_unwrapped);  // at rest on the first psi_d
+  psi_filter_.reset(st.guidance.psi_d_unwrapped);
+  td2_.reset(st.vartheta);  // at rest on the first vartheta
+  vartheta_filter_.reset(st.vartheta);
+  fcdo_.reset(m0.u, m0.v, m0.r);  // p_hat = M nu: p_tilde = 0
+  theta_r_.reset(params_.use_nn ? params_.Theta_r_hat0 : 0.0);
+  theta_u_.reset(params_.use_nn ? params_.Theta_u_hat0 : 0.0);
+  zeta_r_.reset(0.0);
+  zeta_u_.reset(0.0);
+  state_ = collect();
+  last_ = AftcStep{};
+  last_.state = state_;
+  guidance_ = {st.guidance.theta, st.guidance.x_e, st.guidance.y_e, st.guidance.psi_d};
+}
+
+Wrench AftcController::update(const Measurement& m) {
+  if (reject_nonfinite(m)) return safe_command();
+  const double h = ctx_.control_period;
+  const VesselParams& M = ctx_.nominal;
+  const AftcParams& p = params_;
+
+  AftcStep st;
+  st.state = state_;
+  front_end(m, st);
+  const IalosOutput& g = st.guidance;
+  const BodyForce& d_hat = st.fcdo.d_hat;
+
+  // Derivatives of psi_d and vartheta: TDs (47)-(48) or the first-order ablation.
+  if (differentiator_ == Differentiator::td) {
+    st.psi_dc = td3_.output();
+    st.vartheta_c = td2_.output();
+  } else {
+    st.psi_dc = psi_filter_.output(g.psi_d_unwrapped);
+    st.vartheta_c = vartheta_filter_.output(st.vartheta);
+  }
+  const double psi_dc_dot = st.psi_dc.d1, psi_dc_ddot = st.psi_dc.d2;
+  const double vartheta_c_dot = st.vartheta_c.d1;
+
+  // ---- yaw, eqs. (37)-(38), (45), (49), (54)
+  st.r_d = -p.k_psi * st.psi_tilde + psi_dc_dot - st.vartheta;  // eq. (38), psi_d' -> psi_dc'
+  st.r_tilde = m.r - st.r_d;                                    // eq. (37)
+  // eq. (49) corrected (errata: k_psi, not k_2)
+  st.r_d_dot = -p.k_psi * (m.r - psi_dc_dot) + psi_dc_ddot - vartheta_c_dot;
+  const NominalAccel f = nominal_accel(M, m.u, m.v, m.r);  // eq. (5), nominal
+  st.phi_r = phi_yaw(m.u, m.v, m.r);                       // eq. (45)
+  const double nn_r = p.use_nn ? M.m33 * theta_r_.feedback(st.phi_r, st.r_tilde) : 0.0;
+  // eq. (54), errata: m33 * vartheta_c' (not theta_c'); m33 r_d' expands to
+  // -m33 k_psi (r - psi_dc') + m33 psi_dc'' - m33 vartheta_c'.
+  const double tau_rc = -p.k_r * st.r_tilde + M.m33 * st.r_d_dot - d_hat.r - M.m33 * f.f_r - nn_r -
+                        st.psi_tilde + M.m33 * p.k_zeta_r * zeta_r_.value();
+
+  // ---- surge, eqs. (55), (61), (67); u_d constant so u_d' = 0 (errata)
+  st.u_tilde = m.u - ctx_.u_d;          // eq. (55)
+  st.phi_u = phi_surge(m.u, m.v, m.r);  // eq. (61)
+  const double nn_u = p.use_nn ? M.m11 * theta_u_.feedback(st.phi_u, st.u_tilde) : 0.0;
+  const double tau_uc = -p.k_u * st.u_tilde - M.m11 * f.f_u - d_hat.u - nn_u +
+                        M.m11 * p.k_zeta_u * zeta_u_.value();  // eq. (67)
+
+  st.command = {tau_uc, tau_rc};
+  const Wrench applied = saturate(st.command, ctx_.limits);  // eq. (6), own limits
+  st.delta_tau = {applied.tau_u - st.command.tau_u, applied.tau_r - st.command.tau_r};
+
+  // ---- advance every state by forward Euler
+  if (differentiator_ == Differentiator::td) {
+    td3_.advance(g.psi_d_unwrapped, h);  // eq. (47)
+    td2_.advance(st.vartheta, h);        // eq. (48)
+  } else {
+    psi_filter_.advance(g.psi_d_unwrapped, h);
+    vartheta_filter_.advance(st.vartheta, h);
+  }
+  if (p.use_fcdo) fcdo_.advance(m.u, m.v, m.r, applied, h);  // eq. (28), applied tau (errata)
+  if (p.use_nn) {
+    theta_r_.advance(st.phi_r, st.r_tilde, h);  // eq. (51)
+    theta_u_.advance(st.phi_u, st.u_tilde, h);  // eq. (64) corrected: u_tilde^2 (errata)
+  }
+  zeta_r_.advance(st.delta_tau.tau_r, h);  // eqs. (52)-(53)
+  zeta_u_.advance(st.delta_tau.tau_u, h);  // eqs. (65)-(66)
+  ialos_.advance(g, h);                    // eqs. (18)-(19)
+
+  const AftcState next = collect();
+  if (!finite(next) || !std::isfinite(tau_uc) || !std::isfinite(tau_rc)) {
+    restore(state_);  // an absurd (finite) measurement overflowed: keep the last good states
+    fault_ = true;
+    return safe_command();
+  }
+  state_ = next;
+  last_ = st;
+
+  guidance_ = {g.theta, g.x_e, g.y_e, g.psi_d};
+  double* sig = signals();
+  sig[kPsiDc] = wrap_to_pi(st.psi_dc.value);  // wrapped like the psi_d column
+  sig[kBetaHat] = g.beta_hat;
+  sig[kDuHat] = d_hat.u;
+  sig[kDvHat] = d_hat.v;
+  sig[kDrHat] = d_hat.r;
+  sig[kThetaUHat] = st.state.Theta_u_hat;
+  sig[kThetaRHat] = st.state.Theta_r_hat;
+  sig[kZetaU] = st.state.zeta_u;
+  sig[kZetaR] = st.state.zeta_r;
+  sig[kRd] = st.r_d;
+  sig[kPsiTilde] = st.psi_tilde;
+  sig[kRTilde] = st.r_tilde;
+  sig[kUTilde] = st.u_tilde;
+  sig[kVarthetaC] = st.vartheta_c.value;
+  sig[kDelta] = st.delta;
+  return st.command;
+}
+
+}  // namespace coxswain

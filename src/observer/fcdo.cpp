@@ -1,0 +1,88 @@
+#include "coxswain/observer/fcdo.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "coxswain/core/math.hpp"
+
+namespace coxswain {
+namespace {
+
+constexpr const char* kAxis[3] = {"_u", "_v", "_r"};
+
+void require(bool ok, const std::string& name, const char* what) {
+  if (!ok) throw std::invalid_argument(name + " must be " + what);
+}
+
+bool finite_positive(double x) {
+  return std::isfinite(x) && x > 0.0;
+}
+
+}  // namespace
+
+Fcdo::Fcdo(const VesselParams& nominal, FcdoParams p) : m_(nominal), p_(p) {
+  for (int i = 0; i < 3; ++i) {
+    require(finite_positive(p_.D1[i]), std::string("D1") + kAxis[i], "a finite number > 0");
+    require(finite_positive(p_.D2[i]), std::string("D2") + kAxis[i], "a finite number > 0");
+    require(std::isfinite(p_.d_bar[i]) && p_.d_bar[i] >= 0.0, std::string("d_bar") + kAxis[i],
+            "a finite number >= 0");
+  }
+  require(p_.gamma > 0.0 && p_.gamma < 1.0, "gamma", "a number in (0, 1)");
+  require(std::isfinite(p_.boundary_layer) && p_.boundary_layer >= 0.0, "fcdo_boundary_layer",
+          "a finite number >= 0");
+}
+
+void Fcdo::check_period(const FcdoParams& p, double h) {
+  for (int i = 0; i < 3; ++i) {
+    // h D1 < 1 keeps (1 - h D1) p_tilde of the same sign: the chattering band of
+    // docs/equations.md holds. Inside a boundary layer the observer is linear with gain
+    // D1 + d_bar / bl, and the same bound keeps its Euler step monotone.
+    double k = p.D1[i];
+    if (p.boundary_layer > 0.0) k += p.d_bar[i] / p.boundary_layer;
+    if (!(h * k < 1.0))
+      throw std::invalid_argument(
+          std::string("D1") + kAxis[i] +
+          (p.boundary_layer > 0.0 ? " + d_bar" + std::string(kAxis[i]) + " / fcdo_boundary_layer"
+                                  : std::string()) +
+          " must be < 1 / control_period (= " + std::to_string(1.0 / h) +
+          ") for the forward-Euler FCDO");
+  }
+}
+
+void Fcdo::reset(double u, double v, double r) {
+  s_ = {m_.m11 * u, m_.m22 * v, m_.m33 * r};
+}
+
+double Fcdo::gain(int axis, double pt) const {
+  // D1 p + D2 |p|^gamma sign(p) + d_bar sign(p), eq. (29) with a minus sign.
+  const double sw = p_.boundary_layer > 0.0 ? clamp(pt / p_.boundary_layer, -1.0, 1.0)
+                                            : sign(pt);  // errata: documented option
+  return p_.D1[axis] * pt + p_.D2[axis] * sig_pow(pt, p_.gamma) + p_.d_bar[axis] * sw;
+}
+
+FcdoEstimate Fcdo::estimate(double u, double v, double r) const {
+  FcdoEstimate e;
+  // eq. (27): p_tilde = p_hat - p, p = M nu.
+  e.p_tilde = {s_.p_u - m_.m11 * u, s_.p_v - m_.m22 * v, s_.p_r - m_.m33 * r};
+  // eq. (29)
+  e.d_hat = {-gain(0, e.p_tilde.u), -gain(1, e.p_tilde.v), -gain(2, e.p_tilde.r)};
+  return e;
+}
+
+BodyForce Fcdo::coriolis_damping(double u, double v, double r) const {
+  // C(nu) nu + D nu for the diagonal model of eq. (4), with the errata's m33 in the yaw row.
+  return {-m_.m22 * v * r + m_.d11 * u, m_.m11 * u * r + m_.d22 * v,
+          (m_.m22 - m_.m11) * u * v + m_.d33 * r};
+}
+
+void Fcdo::advance(double u, double v, double r, const Wrench& tau, double h) {
+  const FcdoEstimate e = estimate(u, v, r);
+  const BodyForce cd = coriolis_damping(u, v, r);
+  // eq. (28)/(29): p_hat' = tau - C nu - D nu + d_hat, forward Euler.
+  s_.p_u += h * (tau.tau_u - cd.u + e.d_hat.u);
+  s_.p_v += h * (-cd.v + e.d_hat.v);
+  s_.p_r += h * (tau.tau_r - cd.r + e.d_hat.r);
+}
+
+}  // namespace coxswain

@@ -1,0 +1,164 @@
+// Table-driven bad-input suite: each bad scenario file or override gives exit code 2, a message
+// naming the file, the key path and what was expected, and no output files.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cli_helpers.hpp"
+
+using namespace coxswain::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A small valid scenario; each case replaces or appends lines.
+const char* kBase = R"(name: base
+duration: 5
+control_period: 0.01
+vessel:
+  preset: paper-usv
+initial_state:
+  x: 0
+  y: 5
+path:
+  type: straight
+  heading_deg: 45
+controller:
+  type: los-pid
+)";
+
+struct BadCase {
+  const char* label;
+  std::string yaml;          // file content ("" = use kBase)
+  std::string extra_args;    // e.g. --set ...
+  int code;                  // expected exit code
+  std::vector<std::string> fragments;  // each must appear in stderr
+};
+
+std::string base_with(const std::string& tail) { return std::string(kBase) + tail; }
+
+std::vector<BadCase> cases() {
+  return {
+      {"yaml syntax", "duration: [1, 2\n", "", 2, {"YAML syntax error", ":2:"}},
+      {"root is a list", "- 1\n- 2\n", "", 2, {"expected a map"}},
+      {"unknown top key", base_with("duraton: 5\n"), "", 2, {"unknown key 'duraton'", "did you mean 'duration'", ":14:"}},
+      {"duration not a number", base_with("output:\n  settling_band: abc\n"), "", 2, {"output.settling_band", "found 'abc', expected a number"}},
+      {"negative duration", "duration: -1\n", "", 2, {"duration", "expected a number > 0", ":1:"}},
+      {"zero control period", "control_period: 0\n", "", 2, {"control_period", "expected a number in (0, 10)"}},
+      {"duration below period", "duration: 0.001\ncontrol_period: 0.01\n", "", 2, {"duration", "at least control_period"}},
+      {"zero mass", base_with("  m11: 0\n").replace(0, 0, ""), "", 2, {}},  // placeholder replaced below
+      {"vessel preset typo", "vessel:\n  preset: paper-usb\n", "", 2, {"vessel.preset", "did you mean 'paper-usv'"}},
+      {"vessel is a scalar", "vessel: big\n", "", 2, {"vessel", "expected a map"}},
+      {"negative mass", "vessel:\n  m22: -3\n", "", 2, {"vessel.m22", "found '-3'", "expected a number > 0", "kg"}},
+      {"zero damping", "vessel:\n  d33: 0\n", "", 2, {"vessel.d33", "expected a number > 0"}},
+      {"tau_u limits equal", "vessel:\n  limits:\n    tau_u_min: 10\n    tau_u_max: 10\n", "", 2, {"vessel.limits.tau_u_min", "must be < tau_u_max"}},
+      {"tau_r limits inverted", "vessel:\n  limits:\n    tau_r_min: 5\n    tau_r_max: -5\n", "", 2, {"vessel.limits.tau_r_min", "must be < tau_r_max"}},
+      {"deviation at -1", "vessel:\n  deviation:\n    k_u: -1\n", "", 2, {"vessel.deviation.k_u", "expected a number > -1"}},
+      {"unknown limits key", "vessel:\n  limits:\n    tau_max: 3\n", "", 2, {"vessel.limits.tau_max", "unknown key"}},
+      {"initial psi not finite", "initial_state:\n  psi_deg: .nan\n", "", 2, {"initial_state.psi_deg", "finite"}},
+      {"initial x infinite", "initial_state:\n  x: .inf\n", "", 2, {"initial_state.x", "finite"}},
+      {"initial state typo", "initial_state:\n  yy: 3\n", "", 2, {"initial_state.yy", "did you mean 'y'"}},
+      {"path type typo", "path:\n  type: straigth\n", "", 2, {"path.type", "did you mean 'straight'"}},
+      {"circle radius zero", "path:\n  type: circle\n  radius: 0\n", "", 2, {"path.radius", "expected a number > 0"}},
+      {"circle radius negative", "path:\n  type: circle\n  radius: -5\n", "", 2, {"path.radius", "found '-5'"}},
+      {"circle direction", "path:\n  type: circle\n  direction: left\n", "", 2, {"path.direction", "clockwise, counterclockwise"}},
+      {"sine wavelength zero", "path:\n  type: sine\n  wavelength: 0\n", "", 2, {"path.wavelength", "> 0"}},
+      {"waypoints repeated", "path:\n  type: waypoints\n  points: [[0, 0], [10, 0], [10, 0], [20, 5]]\n", "", 2, {"path.points", "zero-length leg"}},
+      {"waypoints single", "path:\n  type: waypoints\n  points: [[0, 0]]\n", "", 2, {"path.points", "at least 2 waypoints"}},
+      {"waypoints not a list", "path:\n  type: waypoints\n  points: 7\n", "", 2, {"path.points", "expected a list of [x, y] waypoints"}},
+      {"waypoint one number", "path:\n  type: waypoints\n  points: [[0, 0], [1]]\n", "", 2, {"path.points.1", "expected [x, y]"}},
+      {"waypoint text", "path:\n  type: waypoints\n  points: [[0, 0], [a, 2]]\n", "", 2, {"path.points.1.0", "found 'a', expected a number"}},
+      {"waypoints reversal", "path:\n  type: waypoints\n  points: [[0, 0], [10, 0], [0, 0]]\n", "", 2, {"path.points", "reverses"}},
+      {"corner radius negative", "path:\n  type: waypoints\n  points: [[0, 0], [10, 0]]\n  corner_radius: -1\n", "", 2, {"path.corner_radius", ">= 0"}},
+      {"integrator typo", "integrator: rk5\n", "", 2, {"integrator.method", "did you mean 'rk4'"}},
+      {"substeps zero", "integrator:\n  method: rk4\n  substeps: 0\n", "", 2, {"integrator.substeps", "an integer in [1, 10000]"}},
+      {"substeps fractional", "integrator:\n  substeps: 1.5\n", "", 2, {"integrator.substeps", "found '1.5'"}},
+      {"disturbance preset typo", "environment:\n  disturbance:\n    preset: paper-weakk\n", "", 2, {"environment.disturbance.preset", "did you mean 'paper-weak'"}},
+      {"disturbance terms not list", "environment:\n  disturbance:\n    u:\n      terms: 3\n", "", 2, {"environment.disturbance.u.terms", "expected a list"}},
+      {"disturbance term typo", "environment:\n  disturbance:\n    r:\n      terms:\n        - {amplitud: 1, omega: 0.1}\n", "", 2, {"environment.disturbance.r.terms.0.amplitud", "did you mean 'amplitude'"}},
+      {"negative omega", "environment:\n  disturbance:\n    v:\n      terms:\n        - {amplitude: 1, omega: -0.1}\n", "", 2, {"terms.0.omega", ">= 0"}},
+      {"phase twice", "environment:\n  disturbance:\n    v:\n      terms:\n        - {amplitude: 1, omega: 0.1, phase: 1, phase_deg: 3}\n", "", 2, {"environment.disturbance.v.terms.0", "not both"}},
+      {"too many terms", "environment:\n  disturbance:\n    u:\n      terms: [{amplitude: 1}, {amplitude: 1}, {amplitude: 1}, {amplitude: 1}, {amplitude: 1}, {amplitude: 1}, {amplitude: 1}, {amplitude: 1}, {amplitude: 1}]\n", "", 2, {"too many terms: at most 8"}},
+      {"controller type", "controller:\n  type: pid\n", "", 2, {"controller.type", "aftc, annc, los-pid"}},
+      {"zero u_d", "controller:\n  u_d: 0\n", "", 2, {"controller.u_d", "> 0", "m/s"}},
+      {"aftc negative gain", "controller:\n  aftc:\n    k_psi: -1\n", "", 2, {"controller.aftc.k_psi", "found '-1'"}},
+      {"aftc unknown gain", "controller:\n  aftc:\n    k_phi: 3\n", "", 2, {"controller.aftc.k_phi", "did you mean 'k_psi'"}},
+      {"annc unknown gain", "controller:\n  annc:\n    k_zzz: 3\n", "", 2, {"controller.annc.k_zzz", "unknown key"}},
+      {"los-pid lookahead", "controller:\n  los_pid:\n    lookahead: 0\n", "", 2, {"controller.los_pid.lookahead", "> 0"}},
+      {"aftc beta source", "controller:\n  aftc:\n    beta_source: guess\n", "", 2, {"controller.aftc.beta_source", "estimate"}},
+      {"aftc flag", "controller:\n  aftc:\n    use_fcdo: maybe\n", "", 2, {"controller.aftc.use_fcdo", "true or false"}},
+      {"record_every zero", "output:\n  record_every: 0\n", "", 2, {"output.record_every", "an integer"}},
+      {"stream not bool", "output:\n  stream: perhaps\n", "", 2, {"output.stream", "true or false"}},
+      {"bounds negative", "output:\n  bounds:\n    max_speed: -1\n", "", 2, {"output.bounds.max_speed", "> 0"}},
+      {"description list", "description: [1, 2]\n", "", 2, {"description", "expected a text"}},
+      {"set without value", kBase, "--set duration", 2, {"expected KEY=VALUE"}},
+      {"set unknown key", kBase, "--set initial_state.q=1", 2, {"initial_state.q", "unknown key", "from --set"}},
+      {"set not a number", kBase, "--set initial_state.y=abc", 2, {"initial_state.y", "found 'abc'", "from --set"}},
+      {"set through a value", kBase, "--set duration.x=1", 2, {"--set duration.x", "holds a value"}},
+      {"set bad index", "path:\n  type: waypoints\n  points: [[0, 0], [10, 0]]\n", "--set path.points.7.0=1", 2, {}},
+      {"controller option", kBase, "--controller xyz", 2, {"controller"}},
+  };
+}
+
+}  // namespace
+
+TEST(BadInput, EachCaseGivesExit2AMessageAndNoOutput) {
+  const fs::path work = scratch_dir("bad_input");
+  auto all = cases();
+  all[7] = {"zero mass", "vessel:\n  m11: 0\n", "", 2, {"vessel.m11", "found '0', expected a number > 0", ":2:"}};
+  all.back().fragments = {"--controller"};
+  all[all.size() - 2].fragments = {"not an index"};
+  ASSERT_GE(all.size(), 40u);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const BadCase& c = all[i];
+    SCOPED_TRACE(c.label);
+    const fs::path file = work / ("case" + std::to_string(i) + ".yaml");
+    write_text(file, c.yaml);
+    const fs::path out = work / ("out" + std::to_string(i));
+    const CliResult r = run_cli("run '" + file.string() + "' --out '" + out.string() + "' " + c.extra_args, work);
+    EXPECT_EQ(r.code, c.code) << r.err;
+    if (c.extra_args.rfind("--controller", 0) != 0) {
+      EXPECT_NE(r.err.find(file.string()), std::string::npos) << "message must name the file: " << r.err;
+    }
+    for (const auto& f : c.fragments) EXPECT_NE(r.err.find(f), std::string::npos) << "missing '" << f << "' in: " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << "no output may be created for bad input";
+  }
+}
+
+TEST(BadInput, MissingFileAndUnknownShippedName) {
+  const fs::path work = scratch_dir("bad_names");
+  CliResult r = run_cli("run /nonexistent/scenario.yaml", work);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/nonexistent/scenario.yaml"), std::string::npos);
+  EXPECT_NE(r.err.find("no such file"), std::string::npos);
+  r = run_cli("run paper/straight-wek", work);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("did you mean 'paper/straight-weak'"), std::string::npos) << r.err;
+  r = run_cli("compare paper/straight-weak --controllers aftc,foo", work);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unknown controller 'foo'"), std::string::npos) << r.err;
+}
+
+TEST(BadInput, ValidateReportsEveryErrorAtOnce) {
+  const fs::path work = scratch_dir("validate_all");
+  const fs::path file = work / "three.yaml";
+  write_text(file, "duration: -1\nvessel:\n  m11: 0\npath:\n  type: circle\n  radius: -2\n");
+  const CliResult r = run_cli("validate '" + file.string() + "'", work);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(file.string() + ":1:11: duration"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(file.string() + ":3:8: vessel.m11"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(file.string() + ":6:11: path.radius"), std::string::npos) << r.err;
+}
+
+TEST(BadInput, ValidAndShippedScenariosValidate) {
+  const fs::path work = scratch_dir("validate_ok");
+  for (const char* name : {"paper/straight-weak", "paper/curve-weak", "paper/straight-strong",
+                           "paper/curve-strong"}) {
+    const CliResult r = run_cli(std::string("validate ") + name, work);
+    EXPECT_EQ(r.code, 0) << name << ": " << r.err;
+    const fs::path file = fs::path(COXSWAIN_SOURCE_DIR) / "scenarios" / (std::string(name) + ".yaml");
+    EXPECT_EQ(run_cli("validate '" + file.string() + "'", work).code, 0) << file;
+  }
+}
