@@ -19,11 +19,11 @@ vessel:
     k_u: 0.1
     k_v: 0.1
     k_r: 0.1
-initial_state:           # (choice) not given by the paper
-  x: 0                   # m, north
-  y: 10                  # m, east
+initial_state:           # (choice) not given by the paper: cruising at u_d, heading north,
+  x: 0                   # m, north    5 m east of the path's start
+  y: 5                   # m, east
   psi_deg: 0
-  u: 0
+  u: 1                   # m/s
   v: 0
   r: 0
 path:                    # Sec. 6.1.2: p_d(theta) = [20 sin(theta/20) + theta, theta]
@@ -54,5 +54,7 @@ controller:
     k_zeta_u1: 1
     k_zeta_u0: 0.01
     gamma: 0.6
+    fcdo_boundary_layer: 0.5   # N s (choice, errata): the paper's sign() chatters at the
+                               # control rate in discrete time (docs/reproduction.md)
 output:
   record_every: 10       # every 0.1 s in timeseries.csv; metrics use every period

@@ -1,0 +1,218 @@
+#include "coxswain/control/annc.hpp"
+
+#include <cmath>
+
+#include "coxswain/core/math.hpp"
+
+namespace coxswain {
+namespace {
+
+/// Visitor that checks each number against its Range and names the first offender.
+struct RangeChecker {
+  void number(const char* key, double value, const Range& range, const char* unit, const char*) {
+    if (!range.contains(value))
+      throw std::invalid_argument(std::string("annc.") + key + " must be " + range.describe() +
+                                  " (" + unit + "), got " + std::to_string(value));
+  }
+  void flag(const char*, bool, const char*) {}
+};
+
+double dot(const AnncRbfBasis::Vector& a, const AnncRbfBasis::Vector& b) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
+  return s;
+}
+
+double norm(const AnncRbfBasis::Vector& a) {
+  return std::sqrt(dot(a, a));
+}
+
+bool all_finite(const AnncRbfBasis::Vector& a) {
+  for (double x : a)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
+
+}  // namespace
+
+void AnncParams::validate() const {
+  RangeChecker check;
+  AnncParams copy = *this;
+  visit_params(check, copy);
+}
+
+AnncRbfBasis::AnncRbfBasis(double u_span, double v_span, double r_span, double width)
+    : span_{u_span, v_span, r_span} {
+  for (std::size_t d = 0; d < 3; ++d) {
+    const double spacing = 2.0 * span_[d] / static_cast<double>(kPerAxis - 1);
+    inv_width_[d] = 1.0 / (width * spacing);
+  }
+}
+
+std::array<double, 3> AnncRbfBasis::centre(std::size_t n) const {
+  const std::size_t idx[3] = {n / (kPerAxis * kPerAxis), (n / kPerAxis) % kPerAxis, n % kPerAxis};
+  std::array<double, 3> c{};
+  for (std::size_t d = 0; d < 3; ++d)
+    c[d] = -span_[d] + 2.0 * span_[d] * static_cast<double>(idx[d]) / (kPerAxis - 1);
+  return c;
+}
+
+void AnncRbfBasis::evaluate(double u, double v, double r, Vector& s) const {
+  // (A9): S_n(X) = exp(-sum_d ((X_d - c_n,d) / b_d)^2) = prod_d g_d(i_d), (A10).
+  const double x[3] = {u, v, r};
+  double g[3][kPerAxis];
+  for (std::size_t d = 0; d < 3; ++d)
+    for (std::size_t i = 0; i < kPerAxis; ++i) {
+      const double c = -span_[d] + 2.0 * span_[d] * static_cast<double>(i) / (kPerAxis - 1);
+      g[d][i] = std::exp(-square((x[d] - c) * inv_width_[d]));
+    }
+  for (std::size_t i = 0; i < kPerAxis; ++i)
+    for (std::size_t j = 0; j < kPerAxis; ++j) {
+      const double gij = g[0][i] * g[1][j];
+      for (std::size_t k = 0; k < kPerAxis; ++k) s[index(i, j, k)] = gij * g[2][k];
+    }
+}
+
+AnncController::AnncController(ControllerContext ctx, AnncParams params)
+    : Controller(std::move(ctx)),
+      params_(params),
+      basis_(params.rbf_u_span, params.rbf_v_span, params.rbf_r_span, params.rbf_width),
+      psi_filter_(params.T_psi),
+      r_filter_(params.T_r),
+      // The LINEAR auxiliary systems: k_zeta0 = 0, eps irrelevant then.
+      aux_u_(AuxiliaryParams{params.k_zeta_u1, 0.0, 1.0}),
+      aux_r_(AuxiliaryParams{params.k_zeta_r1, 0.0, 1.0}) {
+  params_.validate();
+  const double h = ctx_.control_period;
+  if (!(h > 0.0) || !std::isfinite(h))
+    throw std::invalid_argument("annc: control_period must be a number > 0");
+  // Forward Euler of the first-order filters (A5), (A7) is a convex combination, hence free of
+  // overshoot, only for h <= T.
+  if (params_.T_psi < h) throw std::invalid_argument("annc.T_psi must be >= the control period");
+  if (params_.T_r < h) throw std::invalid_argument("annc.T_r must be >= the control period");
+  // The leakage bound (A18) and the auxiliary decay (A19) hold in discrete time for
+  // h * rate <= 1.
+  if (h * params_.sigma_u > 1.0 || h * params_.sigma_r > 1.0)
+    throw std::invalid_argument("annc.sigma_u and annc.sigma_r must be <= 1 / control period");
+  if (h * params_.k_zeta_u1 > 1.0 || h * params_.k_zeta_r1 > 1.0)
+    throw std::invalid_argument("annc.k_zeta_u1 and annc.k_zeta_r1 must be <= 1 / control period");
+  declare_signals(
+      {"psi_dc", "beta_hat", "r_d", "zeta_u", "zeta_r", "W_u_norm", "W_r_norm", "nn_u", "nn_r"});
+}
+
+void AnncController::reset(const Measurement& m) {
+  state_ = State{};
+  aux_u_.reset(0.0);
+  aux_r_.reset(0.0);
+  psi_filter_.reset(0.0);
+  r_filter_.reset(0.0);
+  fault_ = false;
+  for (double* s = signals(); s != signals() + kSignalCount; ++s) *s = 0.0;
+  if (!(std::isfinite(m.x) && std::isfinite(m.y) && std::isfinite(m.psi))) return;
+  state_.theta = initial_theta(ctx_.path, m.x, m.y);
+  // Filters start at their inputs, so that no boundary-layer error (and no derivative kick)
+  // exists at t = 0: psi_dc(0) = psi_d(0), alpha_f(0) = alpha_r(0) with psi_dc_dot(0) = 0.
+  const PathFrame f = path_frame(ctx_.path, state_.theta, m.x, m.y);
+  const double psi_d = wrap_to_pi(f.gamma_p - std::atan(f.y_e / params_.lookahead));  // (A1)
+  psi_filter_.reset(psi_d);
+  r_filter_.reset(-params_.k_psi * wrap_to_pi(m.psi - psi_d));  // (A6) with psi_dc_dot = 0
+}
+
+Wrench AnncController::update(const Measurement& m) {
+  if (reject_nonfinite(m)) return safe_command();
+  const AnncParams& p = params_;
+  const VesselParams& mp = ctx_.nominal;
+  const double h = ctx_.control_period;
+  const State& x = state_;
+
+  // ---- Outputs from the current states -------------------------------------------------------
+  // Guidance: ALOS (A1) with the path variable of eq. (19).
+  const PathFrame f = path_frame(ctx_.path, x.theta, m.x, m.y);
+  const double U = std::hypot(m.u, m.v);
+  const double psi_d = wrap_to_pi(f.gamma_p - std::atan(f.y_e / p.lookahead) - x.beta_hat);
+  // (A5): T_psi psi_dc_dot = psi_d - psi_dc, psi_d unwrapped next to psi_dc (errata on eq. (47)).
+  const double psi_in = unwrap_near(psi_d, psi_filter_.state());
+  const Derivative1 psi_dc = psi_filter_.output(psi_in);
+
+  // Heading surface and virtual yaw rate, (A4), (A6).
+  const double z1 = wrap_to_pi(m.psi - psi_d);
+  const double alpha_r = -p.k_psi * z1 + psi_dc.d1;
+  // DSC filter (A7): r_d = alpha_f, r_d_dot = (alpha_r - alpha_f) / T_r.
+  const Derivative1 rd = r_filter_.output(alpha_r);
+  const double z2 = m.r - rd.value;   // (A8)
+  const double z_u = m.u - ctx_.u_d;  // (A11); u_d constant, u_d_dot = 0 (errata)
+
+  // RBF networks (A9)-(A10): nn = W^T S(X), X = (u, v, r).
+  basis_.evaluate(m.u, m.v, m.r, s_);
+  const double nn_u = p.use_nn ? dot(x.W_u, s_) : 0.0;
+  const double nn_r = p.use_nn ? dot(x.W_r, s_) : 0.0;
+
+  // ---- Commands (A14)-(A15) ---------------------------------------------------------------------
+  const NominalAccel fa = nominal_accel(mp, m.u, m.v, m.r);  // eq. (5), nominal model only
+  const double zeta_u = aux_u_.value(), zeta_r = aux_r_.value();
+  Wrench cmd;
+  cmd.tau_r = -p.k_r * z2 - z1 + mp.m33 * rd.d1 - mp.m33 * fa.f_r - nn_r +
+              mp.m33 * p.k_zeta_r * zeta_r;                                          // (A14)
+  cmd.tau_u = -p.k_u * z_u - mp.m11 * fa.f_u - nn_u + mp.m11 * p.k_zeta_u * zeta_u;  // (A15)
+
+  // Delta_tau = sat(tau_c) - tau_c, eq. (6) and errata, with the controller's own limits.
+  const Wrench applied = saturate(cmd, ctx_.limits);
+
+  // ---- Advance every state by one forward-Euler step (into copies, committed below) ----------
+  State next = x;
+  next.theta = x.theta + h * path_variable_rate(f, U, m.psi, p.k_s);  // eq. (19)
+  if (p.adaptive_sideslip) {
+    const double rho = std::sqrt(square(p.lookahead) + square(f.y_e));
+    const double b =
+        x.beta_hat +
+        h * p.k_beta * (U * p.lookahead * f.y_e / rho - p.sigma_beta * x.beta_hat);  // (A2)
+    next.beta_hat = clamp(b, -p.beta_max, p.beta_max);  // projection, (A3)
+  }
+  FirstOrderDerivativeFilter psi_next = psi_filter_, r_next = r_filter_;
+  psi_next.advance(psi_in, h);  // (A5)
+  psi_next.set_state(wrap_to_pi(psi_next.state()));
+  r_next.advance(alpha_r, h);  // (A7)
+  if (p.use_nn) {
+    for (std::size_t i = 0; i < AnncRbfBasis::kNodes; ++i) {
+      next.W_u[i] = x.W_u[i] + h * (p.gamma_u * s_[i] * z_u - p.sigma_u * x.W_u[i]);  // (A12)
+      next.W_r[i] = x.W_r[i] + h * (p.gamma_r * s_[i] * z2 - p.sigma_r * x.W_r[i]);   // (A13)
+    }
+  }
+  FiniteTimeAuxiliary aux_u_next = aux_u_, aux_r_next = aux_r_;
+  if (p.use_auxiliary) {
+    aux_u_next.advance(applied.tau_u - cmd.tau_u, h);  // (A16)
+    aux_r_next.advance(applied.tau_r - cmd.tau_r, h);  // (A17)
+  }
+
+  // Guard: a finite but absurd measurement (e.g. 1e200 m/s) can overflow the law; then keep the
+  // states, raise the fault flag and return the safe command.
+  const bool finite = std::isfinite(cmd.tau_u) && std::isfinite(cmd.tau_r) &&
+                      std::isfinite(next.theta) && std::isfinite(next.beta_hat) &&
+                      std::isfinite(psi_next.state()) && std::isfinite(r_next.state()) &&
+                      std::isfinite(aux_u_next.value()) && std::isfinite(aux_r_next.value()) &&
+                      all_finite(next.W_u) && all_finite(next.W_r);
+  if (!finite) {
+    fault_ = true;
+    return safe_command();
+  }
+
+  guidance_ = {x.theta, f.x_e, f.y_e, psi_d};
+  double* sig = signals();
+  sig[kPsiDc] = psi_dc.value;
+  sig[kBetaHat] = x.beta_hat;
+  sig[kRd] = rd.value;
+  sig[kZetaU] = zeta_u;
+  sig[kZetaR] = zeta_r;
+  sig[kWuNorm] = norm(x.W_u);
+  sig[kWrNorm] = norm(x.W_r);
+  sig[kNnU] = nn_u;
+  sig[kNnR] = nn_r;
+  state_ = next;
+  psi_filter_ = psi_next;
+  r_filter_ = r_next;
+  aux_u_ = aux_u_next;
+  aux_r_ = aux_r_next;
+  return cmd;
+}
+
+}  // namespace coxswain
