@@ -94,7 +94,7 @@ REQUIRED_COLUMNS = ["t", "x", "y", "psi", "u", "x_e", "y_e", "psi_d",
                     "tau_u_cmd", "tau_r_cmd", "tau_u", "tau_r",
                     "d_u", "d_v", "d_r", "beta", "x_p", "y_p"]
 # Controller-specific columns used when present.
-OPTIONAL_COLUMNS = ["d_u_hat", "d_v_hat", "d_r_hat", "nn_u", "nn_r",
+OPTIONAL_COLUMNS = ["d_u_total", "d_v_total", "d_r_total", "d_u_hat", "d_v_hat", "d_r_hat", "nn_u", "nn_r",
                     "Theta_u_hat", "Theta_r_hat", "W_u_norm", "W_r_norm",
                     "beta_hat"]
 LIMIT_KEYS = ["tau_u_min", "tau_u_max", "tau_r_min", "tau_r_max"]
@@ -574,6 +574,13 @@ def panel_d_disturbance(plt, runs, title):
              ("d_r", "d_r_hat", "nn_r", r"$d_r$ (N$\cdot$m)"))
     for ax, (true_col, hat_col, nn_col, lab) in zip(axes, specs):
         plot_truths(ax, runs, true_col)
+        # The lumped force an observer on the nominal model sees: disturbance plus the model
+        # deviation's share (truth side, column <d>_total).
+        for r in runs:
+            estimated = r.has(hat_col) or (nn_col and r.has(nn_col))
+            if estimated and r.has(true_col + "_total"):
+                plot_ts(ax, r, true_col + "_total", color=r.colour, lw=1.0, ls=":",
+                        label=f"true + deviation ({r.legend} run)", zorder=2)
         for r in runs:
             if r.has(hat_col):
                 plot_ts(ax, r, hat_col, color=r.colour, lw=STYLE["lw"], ls="--",
@@ -603,6 +610,16 @@ def panel_e_inputs(plt, runs, title):
         for i, v in enumerate(lims):
             ax.axhline(v, color=STYLE["limit_colour"], ls=":", lw=1.3,
                        label="limit" if i == 0 else None, zorder=1)
+        if lims:  # keep the limits readable when commands spike far beyond them
+            lo, hi = lims[0], lims[-1]
+            span = max(hi - lo, 1e-9)
+            cmd_lo = min(float(np.nanmin(r[col + "_cmd"])) for r in runs)
+            cmd_hi = max(float(np.nanmax(r[col + "_cmd"])) for r in runs)
+            view_lo, view_hi = lo - 0.75 * span, hi + 0.75 * span
+            if cmd_lo < view_lo or cmd_hi > view_hi:
+                ax.set_ylim(max(cmd_lo, view_lo), min(cmd_hi, view_hi))
+                ax.text(0.01, 0.02, "commanded values beyond the view are clipped",
+                        transform=ax.transAxes, fontsize=8, color="0.35")
         ax.set_ylabel(lab)
     legend(axes[0], ncol=2 if len(runs) > 1 else 1)   # same entries in both
     axes[-1].set_xlabel("time t (s)")

@@ -68,10 +68,7 @@ std::string fmt(double v, int prec = 3) {
   return os.str();
 }
 
-double settling(const Metrics& m, bool xe) {
-  const auto& v = xe ? m.settling_time_xe : m.settling_time_ye;
-  return v ? *v : std::nan("");
-}
+double settling(const Metrics& m, bool xe) { return xe ? m.convergence_time_xe : m.convergence_time_ye; }
 
 }  // namespace
 
@@ -135,6 +132,12 @@ ReproduceResult reproduce_paper(const ReproduceOptions& opt) {
        << p.annc_xe << " | " << (xe_order ? "yes" : "**no**") << " |\n"
        << "| IEA(y_e) | " << fmt(a.iea_ye) << " | " << p.aftc_ye << " | " << fmt(n.iea_ye) << " | "
        << p.annc_ye << " | " << (ye_order ? "yes" : "**no**") << " |\n"
+       << "| convergence time x_e (s) | " << fmt(a.convergence_time_xe) << " | - | "
+       << fmt(n.convergence_time_xe) << " | - | |\n"
+       << "| convergence time y_e (s) | " << fmt(a.convergence_time_ye) << " | - | "
+       << fmt(n.convergence_time_ye) << " | - | |\n"
+       << "| overshoot y_e (m) | " << fmt(a.overshoot_ye) << " | - | " << fmt(n.overshoot_ye)
+       << " | - | |\n"
        << "\n| claim of the text | paper | ours | holds |\n|---|---:|---:|---|\n";
     auto claim_row = [&](const char* what, double paper, double ours, const char* unit) {
       md << "| " << what << " | " << (std::isfinite(paper) ? fmt(paper) + unit : "not stated") << " | "
@@ -144,8 +147,8 @@ ReproduceResult reproduce_paper(const ReproduceOptions& opt) {
       else if (ours <= 0) md << "**no** |\n";
       else md << (ours >= 0.5 * paper && ours <= 2.0 * paper ? "yes" : "ordering only") << " |\n";
     };
-    claim_row("x_e settles sooner by (band 0.1 m)", cl.xe_faster_s, dxe, " s");
-    claim_row("y_e settles sooner by (band 0.1 m)", cl.ye_faster_s, dye, " s");
+    claim_row("x_e converges sooner by (5 % of peak)", cl.xe_faster_s, dxe, " s");
+    claim_row("y_e converges sooner by (5 % of peak)", cl.ye_faster_s, dye, " s");
     claim_row("y_e overshoot smaller by", cl.overshoot_smaller_pct, overshoot_pct, " %");
   }
 

@@ -7,10 +7,7 @@
 #include <sstream>
 
 #include "coxswain/experiment/output.hpp"
-#if __has_include("coxswain/sim/lyapunov_monitor.hpp")
 #include "coxswain/sim/lyapunov_monitor.hpp"
-#define COXSWAIN_WIP_HAVE_MONITOR 1
-#endif
 
 namespace coxswain {
 namespace fs = std::filesystem;
@@ -25,10 +22,10 @@ ordered_json metrics_json(const Metrics& m) {
   return j;
 }
 
-std::unique_ptr<RunMonitor> make_monitor([[maybe_unused]] Controller& c) {
-#ifdef COXSWAIN_WIP_HAVE_MONITOR
-  if (auto* aftc = dynamic_cast<AftcController*>(&c)) return std::make_unique<AftcLyapunovMonitor>(*aftc);
-#endif
+/// The Lyapunov monitor of eq. (88) for AFTC runs (it reads the truth, the controller does not).
+std::unique_ptr<RunMonitor> make_monitor(Controller& c) {
+  if (auto* aftc = dynamic_cast<AftcController*>(&c))
+    return std::make_unique<AftcLyapunovMonitor>(*aftc);
   return nullptr;
 }
 
@@ -42,6 +39,8 @@ std::vector<std::pair<std::string, double>> metric_list(const Metrics& m) {
           {"itae_ye", m.itae_ye},
           {"settling_time_xe", m.settling_time_xe.value_or(never)},
           {"settling_time_ye", m.settling_time_ye.value_or(never)},
+          {"convergence_time_xe", m.convergence_time_xe},
+          {"convergence_time_ye", m.convergence_time_ye},
           {"overshoot_ye", m.overshoot_ye},
           {"rms_ye_tail", m.rms_ye_tail},
           {"max_abs_ye_tail", m.max_abs_ye_tail},

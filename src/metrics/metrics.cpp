@@ -13,6 +13,10 @@ void MetricsAccumulator::add(double t, double x_e, double y_e, const Wrench& cmd
   m_.iea_ye += ay * h_;
   m_.ise_ye += y_e * y_e * h_;
   m_.itae_ye += t * ay * h_;
+  peak_xe_ = std::max(peak_xe_, ax);
+  peak_ye_ = std::max(peak_ye_, ay);
+  if (ax > kConvergenceFraction * peak_xe_) last_big_xe_ = t;
+  if (ay > kConvergenceFraction * peak_ye_) last_big_ye_ = t;
   if (ax >= cfg_.settling_band) last_out_xe_ = t;
   if (ay >= cfg_.settling_band) last_out_ye_ = t;
   if (y0_sign_ != 0.0) m_.overshoot_ye = std::max(m_.overshoot_ye, -y0_sign_ * y_e);
@@ -44,6 +48,8 @@ Metrics MetricsAccumulator::result() const {
     if (last_out_xe_ < last_t_) m.settling_time_xe = last_out_xe_ < 0.0 ? 0.0 : last_out_xe_ + h_;
     if (last_out_ye_ < last_t_) m.settling_time_ye = last_out_ye_ < 0.0 ? 0.0 : last_out_ye_ + h_;
   }
+  m.convergence_time_xe = last_big_xe_ < 0.0 ? 0.0 : std::min(last_big_xe_ + h_, last_t_);
+  m.convergence_time_ye = last_big_ye_ < 0.0 ? 0.0 : std::min(last_big_ye_ + h_, last_t_);
   if (tail_samples_ > 0) m.rms_ye_tail = std::sqrt(tail_sq_ / tail_samples_);
   return m;
 }

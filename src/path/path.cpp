@@ -138,8 +138,14 @@ double nearest_theta(const Path& path, double x, double y, double lo, double hi)
 double initial_theta(const Path& path, double x, double y) {
   if (const auto* line = std::get_if<StraightLine>(&path))  // exact projection
     return (x - line->x0) * std::cos(line->heading) + (y - line->y0) * std::sin(line->heading);
-  if (const auto* circle = std::get_if<CirclePath>(&path))
-    return nearest_theta(path, x, y, 0.0, kTwoPi * circle->radius);
+  if (const auto* circle = std::get_if<CirclePath>(&path)) {
+    // Exact: the nearest point has the bearing of (x, y) from the centre. (A bounded search over
+    // [0, 2 pi R] clamps at the seam and misses points just either side of start_angle.)
+    const double dir = circle->clockwise ? 1.0 : -1.0;
+    double a = dir * wrap_to_pi(std::atan2(y - circle->cy, x - circle->cx) - circle->start_angle);
+    if (a < 0.0) a += kTwoPi;
+    return a * circle->radius;
+  }
   if (const auto* poly = std::get_if<PolylinePath>(&path))
     return nearest_theta(path, x, y, 0.0, poly->length());
   const auto& sine = std::get<SineCurve>(path);

@@ -450,10 +450,8 @@ std::unique_ptr<Controller> make_controller(const Scenario& s, const std::string
   ctx.limits = s.truth.limits;    // the vessel's own actuator limits
   ctx.control_period = s.loop.control_period;
   ctx.u_d = s.controller.u_d;
-#if COXSWAIN_WIP_HAVE_ALL
   if (type == "aftc") return std::make_unique<AftcController>(ctx, s.controller.aftc);
   if (type == "annc") return std::make_unique<AnncController>(ctx, s.controller.annc);
-#endif
   if (type == "los-pid") return std::make_unique<LosPidController>(ctx, s.controller.los_pid);
   throw ScenarioError({{s.file, 0, 0, "controller.type",
                         "found '" + type + "', expected one of: aftc, annc, los-pid"}});

@@ -13,7 +13,7 @@ const std::vector<std::string>& base_columns() {
   static const std::vector<std::string> cols = {
       "t",     "x",         "y",         "psi",   "u",     "v",   "r",   "x_e",
       "y_e",   "psi_d",     "theta",     "tau_u_cmd", "tau_r_cmd", "tau_u", "tau_r", "d_u",
-      "d_v",   "d_r",       "beta",      "fault", "x_p", "y_p"};
+      "d_v",   "d_r",       "beta",      "fault", "x_p", "y_p", "d_u_total", "d_v_total", "d_r_total"};
   return cols;
 }
 
@@ -84,12 +84,18 @@ bool ClosedLoop::step() {
     const BodyForce d = truth_.disturbance(t);
     const PathPoint p = evaluate(controller_.context().path, g.theta);
     const auto signals = controller_.signal_values();
+    // What an observer on the nominal model sees: d plus the deviation's force M k f (truth).
+    const NominalAccel f = nominal_accel(truth_.params, s.u, s.v, s.r);
+    const ModelDeviation& dev = truth_.deviation;
     double* row = recorder_->next_row();
     const double base[] = {t,         s.x,       s.y,           s.psi,         s.u,
                            s.v,       s.r,       g.x_e,         g.y_e,         g.psi_d,
                            g.theta,   cmd.tau_u, cmd.tau_r,     applied.tau_u, applied.tau_r,
                            d.u,       d.v,       d.r,           std::atan2(s.v, s.u),
-                           controller_.fault() ? 1.0 : 0.0,     p.x,           p.y};
+                           controller_.fault() ? 1.0 : 0.0,     p.x,           p.y,
+                           d.u + truth_.params.m11 * dev.k_u * f.f_u,
+                           d.v + truth_.params.m22 * dev.k_v * f.f_v,
+                           d.r + truth_.params.m33 * dev.k_r * f.f_r};
     std::copy(std::begin(base), std::end(base), row);
     std::copy(signals.begin(), signals.end(), row + std::size(base));
     if (monitor_) row[std::size(base) + signals.size()] = v_mon;

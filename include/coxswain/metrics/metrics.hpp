@@ -15,6 +15,10 @@ struct Metrics {
   double itae_ye = 0.0;  // integral of t |y_e| dt (m s^2)
   std::optional<double> settling_time_xe;  // time after which |x_e| stays below the band (s)
   std::optional<double> settling_time_ye;  // time after which |y_e| stays below the band (s)
+  /// Time after which |e| stays below 5 % of its peak over the run (s): a scale-free convergence
+  /// time, used for the paper's "converges n seconds faster" claims (docs/outputs.md).
+  double convergence_time_xe = 0.0;
+  double convergence_time_ye = 0.0;
   double overshoot_ye = 0.0;  // largest excursion of y_e past the path, opposite the start side (m)
   double rms_ye_tail = 0.0;      // over the last 20 % of the run (m)
   double max_abs_ye_tail = 0.0;  // (m)
@@ -25,6 +29,8 @@ struct Metrics {
   double tv_tau_u = 0.0;  // total variation sum |tau_u[k+1] - tau_u[k]| of the applied input (N)
   double tv_tau_r = 0.0;  // (N m)
 };
+
+inline constexpr double kConvergenceFraction = 0.05;
 
 struct MetricsConfig {
   double settling_band = 0.1;  // (m)
@@ -49,6 +55,10 @@ class MetricsAccumulator {
   bool have_prev_ = false;
   Wrench prev_{};
   double last_out_xe_ = -1.0, last_out_ye_ = -1.0;  // last time outside the band
+  // Running peaks and the last time |e| exceeded 5 % of the running peak. Exact for the final
+  // peak: every sample before the peak's time is earlier than the peak, which itself exceeds.
+  double peak_xe_ = 0.0, peak_ye_ = 0.0;
+  double last_big_xe_ = -1.0, last_big_ye_ = -1.0;
   double last_t_ = 0.0;
 };
 

@@ -5,20 +5,8 @@
 #include <string>
 #include <vector>
 
-// TEMPORARY while the controllers are written in parallel (removed at integration).
-#if __has_include("coxswain/control/aftc.hpp") && __has_include("coxswain/control/annc.hpp")
 #include "coxswain/control/aftc.hpp"
 #include "coxswain/control/annc.hpp"
-#define COXSWAIN_WIP_HAVE_ALL 1
-#else
-#define COXSWAIN_WIP_HAVE_ALL 0
-namespace coxswain {
-struct AftcParams {};
-struct AnncParams {};
-template <class V> void visit_params(V&, AftcParams&) {}
-template <class V> void visit_params(V&, AnncParams&) {}
-}  // namespace coxswain
-#endif
 #include "coxswain/control/los_pid.hpp"
 #include "coxswain/path/path.hpp"
 #include "coxswain/scenario/diagnostics.hpp"
