@@ -16,3 +16,8 @@ add_test(NAME install_consumer
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_work
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+
+# Allocation counting replaces the global operator new: its own binary.
+add_executable(coxswain_alloc_tests alloc/test_no_allocation.cpp)
+target_link_libraries(coxswain_alloc_tests PRIVATE coxswain GTest::gtest GTest::gtest_main coxswain_warnings)
+gtest_discover_tests(coxswain_alloc_tests DISCOVERY_TIMEOUT 60)

@@ -156,7 +156,7 @@ ReproduceResult reproduce_paper(const ReproduceOptions& opt) {
     md << "\n## Sensitivity to the initial state (not given by the paper)\n\n"
        << "| initial state | case | IEA(x_e) AFTC | IEA(x_e) ANNC | IEA(y_e) AFTC | IEA(y_e) ANNC | "
           "AFTC < ANNC on both |\n|---|---|---:|---:|---:|---:|---|\n";
-    int survived = 0, total = 0;
+    int survived = 0, total = 0, xe_held = 0, ye_held = 0;
     for (const auto& [label, sets0] : offsets()) {
       for (const auto& c : paper_cases()) {
         std::vector<std::string> sets = sets0;
@@ -167,6 +167,8 @@ ReproduceResult reproduce_paper(const ReproduceOptions& opt) {
         const bool both = a.result.metrics.iea_xe < n.result.metrics.iea_xe &&
                           a.result.metrics.iea_ye < n.result.metrics.iea_ye;
         survived += both;
+        xe_held += a.result.metrics.iea_xe < n.result.metrics.iea_xe;
+        ye_held += a.result.metrics.iea_ye < n.result.metrics.iea_ye;
         ++total;
         md << "| " << label << " | " << c << " | " << fmt(a.result.metrics.iea_xe) << " | "
            << fmt(n.result.metrics.iea_xe) << " | " << fmt(a.result.metrics.iea_ye) << " | "
@@ -179,8 +181,10 @@ ReproduceResult reproduce_paper(const ReproduceOptions& opt) {
                                     {"ordering_holds", both}});
       }
     }
-    md << "\nThe ordering AFTC < ANNC (both IEAs) holds in " << survived << " of " << total
-       << " runs.\n";
+    md << "\nThe ordering AFTC < ANNC holds on both IEAs in " << survived << " of " << total
+       << " runs; on IEA(x_e) alone in " << xe_held << ", on IEA(y_e) alone in " << ye_held
+       << ".\n";
+    j["sensitivity_summary"] = {{"runs", total}, {"both", survived}, {"iea_xe", xe_held}, {"iea_ye", ye_held}};
   }
   md << "\n## Inconsistencies in the paper itself\n\n"
      << "- Table 4 (curve, strong interference) repeats Table 1's numbers exactly, and its caption "

@@ -22,13 +22,9 @@ inline VesselState axpy(const VesselState& s, double a, const VesselState& d) {
           s.u + a * d.u, s.v + a * d.v, s.r + a * d.r};
 }
 
-/// Generic classical RK4 step of size dt for a right-hand side f(t, s).
-template <class F>
-inline VesselState rk4_step(F&& f, double t, const VesselState& s, double dt) {
-  const VesselState k1 = f(t, s);
-  const VesselState k2 = f(t + 0.5 * dt, axpy(s, 0.5 * dt, k1));
-  const VesselState k3 = f(t + 0.5 * dt, axpy(s, 0.5 * dt, k2));
-  const VesselState k4 = f(t + dt, axpy(s, dt, k3));
+/// The RK4 update s + dt/6 (k1 + 2 k2 + 2 k3 + k4).
+inline VesselState rk4_combine(const VesselState& s, const VesselState& k1, const VesselState& k2,
+                               const VesselState& k3, const VesselState& k4, double dt) {
   const double w = dt / 6.0;
   return {s.x + w * (k1.x + 2.0 * (k2.x + k3.x) + k4.x),
           s.y + w * (k1.y + 2.0 * (k2.y + k3.y) + k4.y),
@@ -38,17 +34,41 @@ inline VesselState rk4_step(F&& f, double t, const VesselState& s, double dt) {
           s.r + w * (k1.r + 2.0 * (k2.r + k3.r) + k4.r)};
 }
 
+/// Generic classical RK4 step of size dt for a right-hand side f(t, s).
+template <class F>
+inline VesselState rk4_step(F&& f, double t, const VesselState& s, double dt) {
+  const VesselState k1 = f(t, s);
+  const VesselState k2 = f(t + 0.5 * dt, axpy(s, 0.5 * dt, k1));
+  const VesselState k3 = f(t + 0.5 * dt, axpy(s, 0.5 * dt, k2));
+  const VesselState k4 = f(t + dt, axpy(s, dt, k3));
+  return rk4_combine(s, k1, k2, k3, k4, dt);
+}
+
 /// Advances the plant from t over h in `substeps` equal steps holding the applied input `tau`.
+/// The disturbance is evaluated once per distinct stage time (RK4 stages 2 and 3 share t + dt/2,
+/// and a step's last stage time is the next step's first): two evaluations per step, not four.
 inline VesselState integrate_plant(const PlantTruth& truth, IntegratorMethod method, int substeps,
                                    double t, const VesselState& s0, const Wrench& tau, double h) {
-  auto rhs = [&](double tt, const VesselState& s) {
-    return state_derivative(truth.params, truth.deviation, s, tau, truth.disturbance(tt));
-  };
   const double dt = h / substeps;
+  auto f = [&](const VesselState& s, const BodyForce& d) {
+    return state_derivative(truth.params, truth.deviation, s, tau, d);
+  };
   VesselState s = s0;
+  BodyForce d_start = truth.disturbance(t);
   for (int i = 0; i < substeps; ++i) {
     const double ti = t + i * dt;
-    s = method == IntegratorMethod::rk4 ? rk4_step(rhs, ti, s, dt) : axpy(s, dt, rhs(ti, s));
+    const BodyForce d_end = truth.disturbance(ti + dt);
+    if (method == IntegratorMethod::rk4) {
+      const BodyForce d_mid = truth.disturbance(ti + 0.5 * dt);
+      const VesselState k1 = f(s, d_start);
+      const VesselState k2 = f(axpy(s, 0.5 * dt, k1), d_mid);
+      const VesselState k3 = f(axpy(s, 0.5 * dt, k2), d_mid);
+      const VesselState k4 = f(axpy(s, dt, k3), d_end);
+      s = rk4_combine(s, k1, k2, k3, k4, dt);
+    } else {
+      s = axpy(s, dt, f(s, d_start));
+    }
+    d_start = d_end;
   }
   return s;
 }

@@ -1,0 +1,71 @@
+// Proves that the closed loop allocates nothing after set-up: a replaced global operator new
+// counts every allocation of this binary (its own executable, so the counter cannot disturb the
+// main test binary).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "coxswain/experiment/run.hpp"
+#include "coxswain/sim/lyapunov_monitor.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  ++g_allocations;
+  return std::malloc(n ? n : 1);
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace coxswain;
+
+class NoAllocation : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(NoAllocation, ClosedLoopAfterSetUp) {
+  for (const char* scenario : {"paper/straight-weak", "paper/curve-strong"}) {
+    SCOPED_TRACE(scenario);
+    const Scenario s = load_scenario(scenario, {"duration=50", "output.record_every=3"});
+    auto controller = make_controller(s, GetParam());
+    std::unique_ptr<RunMonitor> monitor;
+    if (auto* a = dynamic_cast<AftcController*>(controller.get()))
+      monitor = std::make_unique<AftcLyapunovMonitor>(*a);
+    Recorder rec(record_columns(*controller, monitor.get()), record_capacity(s.loop));
+    ClosedLoop loop(s.loop, s.truth, s.initial, *controller, &rec, monitor.get());
+    const long before = g_allocations.load();
+    long periods = 0;
+    while (loop.step()) ++periods;
+    const RunResult r = loop.finish();
+    const long after = g_allocations.load();
+    EXPECT_EQ(after - before, 0) << "allocations during " << periods << " periods";
+    EXPECT_EQ(r.status, RunStatus::ok);
+    EXPECT_EQ(periods, s.loop.periods());
+    EXPECT_GT(rec.rows(), 0u);
+  }
+}
+
+TEST(NoAllocationCounter, CountsAllocations) {  // the counter itself works
+  const long before = g_allocations.load();
+  auto* p = new double[16];
+  delete[] p;
+  EXPECT_EQ(g_allocations.load() - before, 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Controllers, NoAllocation,
+                         ::testing::Values("aftc", "annc", "los-pid"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           std::replace(n.begin(), n.end(), '-', '_');
+                           return n;
+                         });
