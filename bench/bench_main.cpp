@@ -49,6 +49,24 @@ BENCHMARK(BM_UpdateLosPid);
 BENCHMARK(BM_UpdateAftc);
 BENCHMARK(BM_UpdateAnnc);
 
+/// One closed-loop control period: AFTC update, saturation, one RK4 substep, recording every 10th
+/// period (the shipped scenario's decimation). The loop restarts when the 200 s run ends.
+void BM_ClosedLoopPeriodAftc(benchmark::State& st) {
+  const Scenario s = paper_scenario();
+  auto c = make_controller(s, "aftc");
+  Recorder rec(record_columns(*c, nullptr), record_capacity(s.loop));
+  auto loop = std::make_unique<ClosedLoop>(s.loop, s.truth, s.initial, *c, &rec);
+  for (auto _ : st) {
+    if (!loop->step()) {
+      st.PauseTiming();
+      rec = Recorder(record_columns(*c, nullptr), record_capacity(s.loop));
+      loop = std::make_unique<ClosedLoop>(s.loop, s.truth, s.initial, *c, &rec);
+      st.ResumeTiming();
+    }
+  }
+}
+BENCHMARK(BM_ClosedLoopPeriodAftc);
+
 /// A whole 200 s paper scenario at h = 0.01 s (20,001 periods, RK4, recording every 10th).
 void whole_scenario(benchmark::State& st, const char* type) {
   const Scenario s = paper_scenario();
