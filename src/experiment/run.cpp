@@ -57,7 +57,7 @@ RunArtifacts run_scenario(const Scenario& s, const std::string& controller_type,
   RunArtifacts run;
   std::unique_ptr<Controller> controller = make_controller(s, controller_type);
   run.controller = controller->type();
-  std::unique_ptr<RunMonitor> monitor = make_monitor(*controller);
+  std::unique_ptr<RunMonitor> monitor = s.output.lyapunov ? make_monitor(*controller) : nullptr;
   const auto columns = record_columns(*controller, monitor.get());
   const bool stream = s.output.stream && !out_dir.empty();
   const std::string csv_path = (fs::path(out_dir) / "timeseries.csv").string();

@@ -22,6 +22,7 @@ using detail::MapReader;
 using detail::ReadContext;
 
 constexpr double kDeg = kPi / 180.0;
+constexpr double kMaxPeriods = 1e12;
 
 // ---------------------------------------------------------------- --set overrides
 
@@ -50,7 +51,9 @@ std::string apply_override(YAML::Node root, const std::string& assignment, std::
     const std::string& p = parts[i];
     const bool last = i + 1 == parts.size();
     if (node.IsSequence()) {
-      const bool digits = std::all_of(p.begin(), p.end(), ::isdigit);
+      // At most 9 digits: std::stoul would throw std::out_of_range on 20 of them.
+      const bool digits = !p.empty() && p.size() <= 9 &&
+                          std::all_of(p.begin(), p.end(), [](unsigned char c) { return std::isdigit(c); });
       if (!digits || std::stoul(p) >= node.size())
         return "--set " + key + ": '" + p + "' is not an index of the list (size " +
                std::to_string(node.size()) + ")";
@@ -319,6 +322,7 @@ void read_output(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
   MapReader r(n, "output", ctx);
   r.integer("record_every", s.loop.record_every, 1, 1000000000, "record every k-th period");
   r.flag("stream", s.output.stream, "write timeseries.csv while running");
+  r.flag("lyapunov", s.output.lyapunov, "AFTC: evaluate the Lyapunov monitor of eq. (88)");
   r.number("settling_band", s.loop.metrics.settling_band, Range::positive(), "m",
            "band of the settling-time metrics");
   MapReader b(r.node("bounds"), "output.bounds", ctx);
@@ -355,6 +359,13 @@ Scenario read_root(const YAML::Node& root, ReadContext& ctx) {
   r.finish();
   if (s.loop.duration < s.loop.control_period && s.loop.duration > 0 && s.loop.control_period > 0)
     ctx.error(root["duration"], "duration", "must be at least control_period");
+  // The number of periods must fit the loop's integer counter (lround of 1e300 is not a number
+  // of periods: the loop would never end); 1e12 periods is weeks of computing.
+  if (s.loop.duration > 0 && s.loop.control_period > 0 &&
+      !(s.loop.duration / s.loop.control_period <= kMaxPeriods))
+    ctx.error(root["duration"], "duration",
+              "duration / control_period = " + detail::format_number(s.loop.duration / s.loop.control_period) +
+                  " control periods; at most 1e12 are supported");
   if (s.name.empty()) s.name = std::filesystem::path(ctx.file).stem().string();
   s.loop.metrics.tail_start = 0.8 * s.loop.duration;
   return s;

@@ -69,6 +69,17 @@ bool ClosedLoop::step() {
   const Wrench cmd = controller_.update(meas);
   const Wrench applied = saturate(cmd, truth_.limits);  // eq. (6)
   const GuidanceOutput& g = controller_.guidance();
+  // A controller whose guidance ran away (e.g. a path-variable gain beyond forward Euler's limit
+  // drives theta to 1e300) is not following any path, although the vessel is still inside the
+  // bounds: stop as diverged before such errors reach the metrics or the record.
+  if (!(std::abs(g.x_e) <= cfg_.bounds.max_position && std::abs(g.y_e) <= cfg_.bounds.max_position)) {
+    result_.status = RunStatus::diverged;
+    result_.reason = "tracking error x_e or y_e beyond bounds.max_position (guidance diverged)";
+    result_.diverged_state = s;
+    if (k_ == 0) result_.final_state = s;
+    done_ = true;
+    return false;
+  }
   metrics_.add(t, g.x_e, g.y_e, cmd, applied);
   result_.fault_periods += controller_.fault();
   double v_mon = 0.0;
@@ -106,8 +117,16 @@ bool ClosedLoop::step() {
     done_ = true;
     return false;
   }
-  VesselState next = integrate_plant(truth_, cfg_.integrator, cfg_.substeps, t, s, applied,
-                                     cfg_.control_period);
+  // Phasors recomputed exactly every kPhasorResync periods: bounded drift, deterministic.
+  constexpr long kPhasorResync = 256;
+  if (k_ % kPhasorResync == 0)
+    phasors_.reset(truth_.disturbance, t, cfg_.control_period / cfg_.substeps);
+  auto disturbance = [this](int kind) {
+    if (kind != 0) phasors_.step_half();
+    return phasors_.now();
+  };
+  VesselState next = integrate_plant_with(truth_, cfg_.integrator, cfg_.substeps, s, applied,
+                                          cfg_.control_period, disturbance);
   next.psi = wrap_to_pi(next.psi);
   if (const char* why = out_of_bounds(next, cfg_.bounds)) {
     result_.status = RunStatus::diverged;

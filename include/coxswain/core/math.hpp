@@ -22,8 +22,14 @@ inline double unwrap_near(double a, double reference) { return reference + wrap_
 /// sign(x) with sign(0) = 0, as used in eqs. (28)-(29), (53).
 inline double sign(double x) { return static_cast<double>((x > 0.0) - (x < 0.0)); }
 
-/// |x|^p sign(x), element of eq. (28).
-inline double sig_pow(double x, double p) { return sign(x) * std::pow(std::abs(x), p); }
+/// |x|^p sign(x), element of eq. (28). exp(p log|x|) rather than pow(): the same value to a few
+/// ulps at half the cost (it sits in the observer's inner step, three times per period).
+inline double sig_pow(double x, double p) {
+  const double a = std::abs(x);
+  if (!(a > 0.0)) return a == 0.0 ? 0.0 : x;  // 0 stays 0; NaN propagates to the caller's guard
+  if (std::isinf(a)) return x;
+  return sign(x) * std::exp(p * std::log(a));
+}
 
 inline double clamp(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
 

@@ -51,6 +51,30 @@ struct Disturbance {
   BodyForce operator()(double t) const { return {u(t), v(t), r(t)}; }
 };
 
+/// Evaluates a Disturbance on a uniform time grid without trigonometric calls: each term's phasor
+/// (cos, sin of omega t + phase) is rotated by a precomputed half-step angle, and recomputed
+/// exactly by reset() (the closed loop does so every few hundred periods, which bounds the
+/// rounding drift to about 1e-13 relative). Fixed size: no allocation.
+class DisturbancePhasors {
+ public:
+  /// Phasors exact at time t; steps of dt.
+  void reset(const Disturbance& d, double t, double dt);
+  /// Values at the current time (before step_half()).
+  BodyForce now() const;
+  /// Advances the current time by dt / 2.
+  void step_half();
+
+ private:
+  static constexpr std::size_t kMax = 3 * DisturbanceSignal::kMaxTerms;
+  struct Term {
+    double amp, c, s, rot_c, rot_s;
+    int axis;
+  };
+  std::array<double, 3> constant_{};
+  std::array<Term, kMax> terms_{};
+  std::size_t count_ = 0;
+};
+
 /// Presets: "none", "paper-weak" (eq. 94), "paper-strong" (eq. 95).
 std::optional<Disturbance> find_disturbance_preset(std::string_view name);
 

@@ -32,7 +32,10 @@ inline PathFrame path_frame(const Path& path, double theta, double x, double y) 
     f.gamma_p = std::atan2(p.dy, p.dx);                          // eq. (9)
     f.dgamma_dtheta = (p.dx * p.ddy - p.dy * p.ddx) / speed2;
   }
-  const double c = std::cos(f.gamma_p), s = std::sin(f.gamma_p);
+  // cos and sin of gamma_p straight from the unit tangent: no trigonometric call.
+  const bool degenerate = f.path_speed == kMinPathSpeed;
+  const double c = degenerate ? 1.0 : p.dx / f.path_speed;
+  const double s = degenerate ? 0.0 : p.dy / f.path_speed;
   const double ex = x - p.x, ey = y - p.y;
   f.x_e = ex * c + ey * s;   // eq. (10)
   f.y_e = -ex * s + ey * c;  // eq. (10)

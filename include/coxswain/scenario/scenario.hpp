@@ -25,6 +25,7 @@ struct ControllerSpec {
 struct OutputSpec {
   bool stream = false;          // write timeseries.csv while running (memory flat in duration)
   std::size_t stream_chunk_rows = 4096;
+  bool lyapunov = true;         // AFTC runs: evaluate the Lyapunov monitor (column lyapunov_V)
 };
 
 struct Scenario {

@@ -90,6 +90,7 @@ class ClosedLoop {
   VesselState state_;
   RunResult result_;
   MonitorSummary mon_;
+  DisturbancePhasors phasors_;  // the disturbance on the integration grid, without trig calls
   long k_ = 0, n_ = 0;
   bool done_ = false;
 };

@@ -44,33 +44,54 @@ inline VesselState rk4_step(F&& f, double t, const VesselState& s, double dt) {
   return rk4_combine(s, k1, k2, k3, k4, dt);
 }
 
-/// Advances the plant from t over h in `substeps` equal steps holding the applied input `tau`.
-/// The disturbance is evaluated once per distinct stage time (RK4 stages 2 and 3 share t + dt/2,
-/// and a step's last stage time is the next step's first): two evaluations per step, not four.
-inline VesselState integrate_plant(const PlantTruth& truth, IntegratorMethod method, int substeps,
-                                   double t, const VesselState& s0, const Wrench& tau, double h) {
+/// Advances the plant over h in `substeps` equal steps holding the applied input `tau`. The
+/// disturbance comes from `source(kind)`: kind 0 asks for the value at the step's start (once),
+/// kind 1 for the value dt/2 later, kind 2 for the value at the step's end, in time order. RK4
+/// stages 2 and 3 share t + dt/2 and a step's end is the next step's start, so the disturbance is
+/// evaluated twice per step, not four times.
+template <class Source>
+inline VesselState integrate_plant_with(const PlantTruth& truth, IntegratorMethod method,
+                                        int substeps, const VesselState& s0, const Wrench& tau,
+                                        double h, Source&& source) {
   const double dt = h / substeps;
   auto f = [&](const VesselState& s, const BodyForce& d) {
     return state_derivative(truth.params, truth.deviation, s, tau, d);
   };
   VesselState s = s0;
-  BodyForce d_start = truth.disturbance(t);
+  BodyForce d_start = source(0);
   for (int i = 0; i < substeps; ++i) {
-    const double ti = t + i * dt;
-    const BodyForce d_end = truth.disturbance(ti + dt);
     if (method == IntegratorMethod::rk4) {
-      const BodyForce d_mid = truth.disturbance(ti + 0.5 * dt);
+      const BodyForce d_mid = source(1);
+      const BodyForce d_end = source(2);
       const VesselState k1 = f(s, d_start);
       const VesselState k2 = f(axpy(s, 0.5 * dt, k1), d_mid);
       const VesselState k3 = f(axpy(s, 0.5 * dt, k2), d_mid);
       const VesselState k4 = f(axpy(s, dt, k3), d_end);
       s = rk4_combine(s, k1, k2, k3, k4, dt);
+      d_start = d_end;
     } else {
       s = axpy(s, dt, f(s, d_start));
+      if (i + 1 < substeps) {
+        source(1);
+        d_start = source(2);
+      }
     }
-    d_start = d_end;
   }
   return s;
+}
+
+/// integrate_plant_with the disturbance evaluated exactly from t.
+inline VesselState integrate_plant(const PlantTruth& truth, IntegratorMethod method, int substeps,
+                                   double t, const VesselState& s0, const Wrench& tau, double h) {
+  const double dt = h / substeps;
+  int step = 0;
+  auto exact = [&](int kind) {
+    double tt = t;
+    if (kind == 1) tt = t + (step + 0.5) * dt;
+    if (kind == 2) tt = t + (++step) * dt;
+    return truth.disturbance(tt);
+  };
+  return integrate_plant_with(truth, method, substeps, s0, tau, h, exact);
 }
 
 }  // namespace coxswain
