@@ -35,7 +35,7 @@ IalosOutput Ialos::evaluate(const Measurement& m) const {
   o.gamma_p = f.gamma_p;
   o.x_e = f.x_e;
   o.y_e = f.y_e;
-  o.U = std::hypot(m.u, m.v);
+  o.U = norm2(m.u, m.v);
 
   // eq. (17), errata: psi_d = gamma_p - atan(y_e / Delta + beta_hat).
   const double psi_d = f.gamma_p - std::atan(f.y_e / p_.Delta + s_.beta_hat);
@@ -47,7 +47,7 @@ IalosOutput Ialos::evaluate(const Measurement& m) const {
   o.gamma_p_dot = f.dgamma_dtheta * o.theta_dot;
 
   // eq. (18). hypot avoids overflow for huge y_e; U Delta (y_e / norm) keeps the product finite.
-  o.los_norm = std::hypot(p_.Delta, f.y_e + p_.Delta * s_.beta_hat);
+  o.los_norm = norm2(p_.Delta, f.y_e + p_.Delta * s_.beta_hat);
   const double ratio = f.y_e / o.los_norm;
   o.beta_hat_dot = p_.k_beta * (o.U * p_.Delta * ratio - s_.beta_hat);
   return o;

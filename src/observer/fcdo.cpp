@@ -76,8 +76,8 @@ BodyForce Fcdo::coriolis_damping(double u, double v, double r) const {
           (m_.m22 - m_.m11) * u * v + m_.d33 * r};
 }
 
-void Fcdo::advance(double u, double v, double r, const Wrench& tau, double h) {
-  const FcdoEstimate e = estimate(u, v, r);
+void Fcdo::advance(double u, double v, double r, const Wrench& tau, double h,
+                   const FcdoEstimate& e) {
   const BodyForce cd = coriolis_damping(u, v, r);
   // eq. (28)/(29): p_hat' = tau - C nu - D nu + d_hat, forward Euler.
   s_.p_u += h * (tau.tau_u - cd.u + e.d_hat.u);

@@ -118,12 +118,18 @@ bool ClosedLoop::step() {
     return false;
   }
   // Phasors recomputed exactly every kPhasorResync periods: bounded drift, deterministic.
+  // The value at a period's start is the previous period's end value, unless just recomputed.
   constexpr long kPhasorResync = 256;
-  if (k_ % kPhasorResync == 0)
+  if (k_ % kPhasorResync == 0) {
     phasors_.reset(truth_.disturbance, t, cfg_.control_period / cfg_.substeps);
+    d_next_ = phasors_.now();
+  }
   auto disturbance = [this](int kind) {
-    if (kind != 0) phasors_.step_half();
-    return phasors_.now();
+    if (kind == 0) return d_next_;
+    phasors_.step_half();
+    const BodyForce d = phasors_.now();
+    if (kind == 2) d_next_ = d;
+    return d;
   };
   VesselState next = integrate_plant_with(truth_, cfg_.integrator, cfg_.substeps, s, applied,
                                           cfg_.control_period, disturbance);

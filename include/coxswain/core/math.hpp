@@ -31,6 +31,13 @@ inline double sig_pow(double x, double p) {
   return sign(x) * std::exp(p * std::log(a));
 }
 
+/// sqrt(a^2 + b^2) without std::hypot's cost where no overflow is possible; std::hypot beyond.
+inline double norm2(double a, double b) {
+  constexpr double kSafe = 1e150;  // a^2 + b^2 stays finite below this
+  if (std::abs(a) < kSafe && std::abs(b) < kSafe) return std::sqrt(a * a + b * b);
+  return std::hypot(a, b);
+}
+
 inline double clamp(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
 inline double square(double x) { return x * x; }

@@ -55,12 +55,17 @@ class Fcdo {
   void reset(double u, double v, double r);
   /// d_hat of eq. (29) from the current p_hat and the measured nu.
   FcdoEstimate estimate(double u, double v, double r) const;
-  /// One forward-Euler step of p_hat' (eq. 28 with 29) over h with the APPLIED input.
-  void advance(double u, double v, double r, const Wrench& tau_applied, double h);
+  /// One forward-Euler step of p_hat' (eq. 28 with 29) over h with the APPLIED input, given the
+  /// estimate() of this period at the same nu (so that it is not computed twice).
+  void advance(double u, double v, double r, const Wrench& tau_applied, double h,
+               const FcdoEstimate& e);
+  void advance(double u, double v, double r, const Wrench& tau_applied, double h) {
+    advance(u, v, r, tau_applied, h, estimate(u, v, r));
+  }
   /// estimate(), then advance().
   FcdoEstimate step(double u, double v, double r, const Wrench& tau_applied, double h) {
     const FcdoEstimate e = estimate(u, v, r);
-    advance(u, v, r, tau_applied, h);
+    advance(u, v, r, tau_applied, h, e);
     return e;
   }
 

@@ -91,6 +91,7 @@ class ClosedLoop {
   RunResult result_;
   MonitorSummary mon_;
   DisturbancePhasors phasors_;  // the disturbance on the integration grid, without trig calls
+  BodyForce d_next_;            // its value at the next period's start
   long k_ = 0, n_ = 0;
   bool done_ = false;
 };

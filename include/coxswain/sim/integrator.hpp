@@ -1,6 +1,8 @@
 #pragma once
 // Fixed-step integration of the plant with the applied input held over the step (zero-order hold,
 // as a digital controller drives its actuators).
+#include <cmath>
+
 #include "coxswain/core/types.hpp"
 #include "coxswain/environment/disturbance.hpp"
 #include "coxswain/vessel/vessel_model.hpp"
@@ -49,28 +51,54 @@ inline VesselState rk4_step(F&& f, double t, const VesselState& s, double dt) {
 /// kind 1 for the value dt/2 later, kind 2 for the value at the step's end, in time order. RK4
 /// stages 2 and 3 share t + dt/2 and a step's end is the next step's start, so the disturbance is
 /// evaluated twice per step, not four times.
+/// cos and sin of (a + delta) from c = cos a, s = sin a. For |delta| < 0.02 rad (a yaw rate below
+/// 4 rad/s over half a 0.01 s step) by angle addition with the Taylor series of cos delta and
+/// sin delta, whose first omitted terms (delta^8/8!, delta^9/9!) lie below 1e-18: equal to the
+/// library's result to rounding, at a fraction of its cost. Otherwise the library's.
+inline void cos_sin_shifted(double c, double s, double delta, double angle, double& c_out,
+                            double& s_out) {
+  if (std::abs(delta) < 0.02) {
+    const double d2 = delta * delta;
+    const double cd = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
+    const double sd = delta * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+    c_out = c * cd - s * sd;
+    s_out = s * cd + c * sd;
+  } else {
+    c_out = std::cos(angle);
+    s_out = std::sin(angle);
+  }
+}
+
 template <class Source>
 inline VesselState integrate_plant_with(const PlantTruth& truth, IntegratorMethod method,
                                         int substeps, const VesselState& s0, const Wrench& tau,
                                         double h, Source&& source) {
   const double dt = h / substeps;
-  auto f = [&](const VesselState& s, const BodyForce& d) {
-    return state_derivative(truth.params, truth.deviation, s, tau, d);
+  auto f = [&](const VesselState& s, double c, double sn, const BodyForce& d) {
+    return state_derivative_cs(truth.params, truth.deviation, s, c, sn, tau, d);
   };
   VesselState s = s0;
   BodyForce d_start = source(0);
   for (int i = 0; i < substeps; ++i) {
+    const double c1 = std::cos(s.psi), s1 = std::sin(s.psi);
     if (method == IntegratorMethod::rk4) {
       const BodyForce d_mid = source(1);
       const BodyForce d_end = source(2);
-      const VesselState k1 = f(s, d_start);
-      const VesselState k2 = f(axpy(s, 0.5 * dt, k1), d_mid);
-      const VesselState k3 = f(axpy(s, 0.5 * dt, k2), d_mid);
-      const VesselState k4 = f(axpy(s, dt, k3), d_end);
+      double c, sn;
+      const VesselState k1 = f(s, c1, s1, d_start);
+      const VesselState x2 = axpy(s, 0.5 * dt, k1);
+      cos_sin_shifted(c1, s1, 0.5 * dt * k1.psi, x2.psi, c, sn);
+      const VesselState k2 = f(x2, c, sn, d_mid);
+      const VesselState x3 = axpy(s, 0.5 * dt, k2);
+      cos_sin_shifted(c1, s1, 0.5 * dt * k2.psi, x3.psi, c, sn);
+      const VesselState k3 = f(x3, c, sn, d_mid);
+      const VesselState x4 = axpy(s, dt, k3);
+      cos_sin_shifted(c1, s1, dt * k3.psi, x4.psi, c, sn);
+      const VesselState k4 = f(x4, c, sn, d_end);
       s = rk4_combine(s, k1, k2, k3, k4, dt);
       d_start = d_end;
     } else {
-      s = axpy(s, dt, f(s, d_start));
+      s = axpy(s, dt, f(s, c1, s1, d_start));
       if (i + 1 < substeps) {
         source(1);
         d_start = source(2);

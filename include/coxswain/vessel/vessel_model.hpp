@@ -57,10 +57,11 @@ inline NominalAccel nominal_accel(const VesselParams& p, double u, double v, dou
 /// Time derivative of the full state: kinematics eq. (3) and dynamics eq. (4) (errata: tau_r /
 /// m33), with the deviation of Remark 1 applied to f. tau is the applied (saturated) input,
 /// d the true disturbance. Pure function: no allocation, no virtual call.
-inline VesselState state_derivative(const VesselParams& p, const ModelDeviation& dev,
-                                    const VesselState& s, const Wrench& tau, const BodyForce& d) {
-  const double c = std::cos(s.psi);
-  const double sn = std::sin(s.psi);
+/// The same with cos(psi) and sin(psi) supplied by the caller (the integrator obtains them without
+/// a trigonometric call at most stages).
+inline VesselState state_derivative_cs(const VesselParams& p, const ModelDeviation& dev,
+                                       const VesselState& s, double c, double sn, const Wrench& tau,
+                                       const BodyForce& d) {
   const NominalAccel f = nominal_accel(p, s.u, s.v, s.r);
   VesselState ds;
   ds.x = s.u * c - s.v * sn;  // eq. (3)
@@ -70,6 +71,11 @@ inline VesselState state_derivative(const VesselParams& p, const ModelDeviation&
   ds.v = (1.0 + dev.k_v) * f.f_v + d.v / p.m22;
   ds.r = (1.0 + dev.k_r) * f.f_r + (tau.tau_r + d.r) / p.m33;  // errata: /m33
   return ds;
+}
+
+inline VesselState state_derivative(const VesselParams& p, const ModelDeviation& dev,
+                                    const VesselState& s, const Wrench& tau, const BodyForce& d) {
+  return state_derivative_cs(p, dev, s, std::cos(s.psi), std::sin(s.psi), tau, d);
 }
 
 /// A named vessel: nominal parameters and actuator limits.
