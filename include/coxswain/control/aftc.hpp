@@ -1,16 +1,15 @@
 #pragma once
 // AFTC: the paper's adaptive finite-time controller (Secs. 3-4), built from separately usable
 // components, each integrated by forward Euler once per control period h:
-//
-//   guidance   IALOS, eqs. (7)-(19)                                    guidance/ialos.hpp
-//   observer   FCDO on the nominal model, eqs. (26)-(33)               observer/fcdo.hpp
-//   filters    TD3 (47) for psi_d, TD2 (48) for vartheta = U delta y_e
-//   filter/tracking_differentiator.hpp network    single parameter Theta_hat, eqs. (44)-(46), (51),
-//   (60)-(64)
-//                                                                      control/single_parameter_nn.hpp
-//   saturation finite-time auxiliary systems, eqs. (52)-(53), (65)-(66)
-//   control/auxiliary_system.hpp laws       yaw: eqs. (34)-(38), (49), (54); surge: eqs. (55),
-//   (61), (67)    this class
+// - guidance: IALOS, eqs. (7)-(19), guidance/ialos.hpp
+// - observer: FCDO on the nominal model, eqs. (26)-(33), observer/fcdo.hpp
+// - filters: TD3 (47) for psi_d, TD2 (48) for vartheta = U delta y_e,
+//   filter/tracking_differentiator.hpp
+// - network: single parameter Theta_hat, eqs. (44)-(46), (51), (60)-(64),
+//   control/single_parameter_nn.hpp
+// - saturation: finite-time auxiliary systems, eqs. (52)-(53), (65)-(66),
+//   control/auxiliary_system.hpp
+// - laws: yaw eqs. (34)-(38), (49), (54); surge eqs. (55), (61), (67): this class
 //
 // The controller knows the path, the NOMINAL model, its own actuator limits and h (the
 // ControllerContext) and, per period, a Measurement: nothing of the simulated truth (no true
