@@ -320,6 +320,8 @@ TEST(AftcParams, KeysAreThePaperNames) {
                                              "eps_u",
                                              "Theta_r_hat0",
                                              "Theta_u_hat0",
+                                             "Theta_r_max",
+                                             "Theta_u_max",
                                              "beta_hat0",
                                              "iota1",
                                              "a1",

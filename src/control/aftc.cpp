@@ -75,8 +75,8 @@ AftcController::AftcController(ControllerContext ctx, AftcParams params)
       psi_filter_(params_.filter_time_constant),
       vartheta_filter_(params_.filter_time_constant),
       fcdo_(ctx_.nominal, params_.fcdo),
-      theta_r_(SingleParameterParams{params_.c_r, params_.sigma_r}),
-      theta_u_(SingleParameterParams{params_.c_u, params_.sigma_u}),
+      theta_r_(SingleParameterParams{params_.c_r, params_.sigma_r, params_.Theta_r_max}),
+      theta_u_(SingleParameterParams{params_.c_u, params_.sigma_u, params_.Theta_u_max}),
       zeta_r_(
           aux_params(params_.k_zeta_r1, params_.k_zeta_r0, params_.eps_r, params_.finite_time_aux)),
       zeta_u_(aux_params(params_.k_zeta_u1, params_.k_zeta_u0, params_.eps_u,

@@ -66,6 +66,9 @@ struct AftcParams {
   // Initial estimates.
   double Theta_r_hat0 = 0.0;  // Theta_r_hat(0) >= 0, eq. (51): no prior knowledge of deviation
   double Theta_u_hat0 = 0.0;  // Theta_u_hat(0) >= 0, eq. (64)
+  // Beyond the paper: upper bounds of Theta_r_hat, Theta_u_hat (projection); 0 = none (paper).
+  double Theta_r_max = 0.0;
+  double Theta_u_max = 0.0;
   double beta_hat0 = 0.0;     // beta_hat(0) (rad), eq. (18)
 
   Td3Params td3;    // iota1, a1, a2, a3 of eq. (47)
@@ -107,6 +110,10 @@ void visit_params(V& v, AftcParams& p) {
   v.number("eps_u", p.eps_u, pos, "N s", "smoothing width of S(zeta_u), eq. (66)");
   v.number("Theta_r_hat0", p.Theta_r_hat0, nonneg, "-", "initial Theta_r_hat, eq. (51)");
   v.number("Theta_u_hat0", p.Theta_u_hat0, nonneg, "-", "initial Theta_u_hat, eq. (64)");
+  v.number("Theta_r_max", p.Theta_r_max, nonneg, "-",
+           "beyond the paper: projection bound of Theta_r_hat (0 = none)");
+  v.number("Theta_u_max", p.Theta_u_max, nonneg, "-",
+           "beyond the paper: projection bound of Theta_u_hat (0 = none)");
   v.number("beta_hat0", p.beta_hat0, Range::open(-1.5707963267948966, 1.5707963267948966), "rad",
            "initial sideslip estimate, eq. (18)");
   v.number("iota1", p.td3.iota, pos, "rad/s", "bandwidth of the third-order TD, eq. (47)");

@@ -34,6 +34,9 @@ inline double theta_surge_true(const VesselParams& p, double k_u) {
 struct SingleParameterParams {
   double c = 1.0;        // c_r or c_u, > 0
   double sigma = 0.001;  // sigma_r or sigma_u (1/s), >= 0, h sigma <= 1
+  /// Beyond the paper: projection of Theta_hat onto [0, theta_max]; 0 = no bound (the paper's
+  /// law). Guards against the windup under saturation described in docs/reproduction.md.
+  double theta_max = 0.0;
 };
 
 /// Theta_hat of eq. (51) or (64).
@@ -55,6 +58,7 @@ class SingleParameterEstimator {
   void advance(double phi, double e, double h) {
     const double pe = phi * e;
     theta_hat_ = std::max(0.0, 1.0 - h * p_.sigma) * theta_hat_ + h * p_.c * pe * pe;
+    if (p_.theta_max > 0.0 && theta_hat_ > p_.theta_max) theta_hat_ = p_.theta_max;
   }
   /// The network's term of the control law, c Theta_hat phi^2 e (times m33 or m11 by the caller),
   /// eqs. (54), (67).
