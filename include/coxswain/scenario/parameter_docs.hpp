@@ -1,0 +1,12 @@
+#pragma once
+// Markdown tables of every controller's parameters, generated from the same visit_params() tables
+// the loader validates with, so the documentation cannot drift from the code (`coxswain keys`).
+#include <string>
+
+namespace coxswain {
+
+/// "| key | default | unit | range | meaning |" rows for controller type "aftc", "annc" or
+/// "los-pid"; throws std::invalid_argument for another type.
+std::string parameter_table_markdown(const std::string& controller_type);
+
+}  // namespace coxswain

@@ -1,0 +1,60 @@
+#include "coxswain/scenario/parameter_docs.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "coxswain/scenario/scenario.hpp"
+
+namespace coxswain {
+namespace {
+
+/// visit_params() visitor that writes one Markdown row per key.
+class TableWriter {
+ public:
+  void number(const char* key, double& v, Range range, const char* unit, const char* doc) {
+    std::ostringstream d;
+    d.precision(12);
+    d << v;
+    row(key, d.str(), unit && *unit ? unit : "-", range.describe(), doc);
+  }
+  void integer(const char* key, int& v, int lo, int hi, const char* doc) {
+    row(key, std::to_string(v), "-",
+        "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", doc);
+  }
+  void flag(const char* key, bool& v, const char* doc) {
+    row(key, v ? "true" : "false", "-", "true / false", doc);
+  }
+  void choice(const char* key, std::string& v, std::initializer_list<const char*> allowed,
+              const char* doc) {
+    std::string list;
+    for (const char* a : allowed) list += (list.empty() ? "" : " / ") + std::string(a);
+    row(key, v, "-", list, doc);
+  }
+  std::string str() const { return out_.str(); }
+
+ private:
+  void row(const char* key, const std::string& def, const std::string& unit,
+           const std::string& range, const char* doc) {
+    out_ << "| `" << key << "` | " << def << " | " << unit << " | " << range << " | " << doc
+         << " |\n";
+  }
+  std::ostringstream out_;
+};
+
+template <class Params>
+std::string table_of(Params p) {
+  TableWriter w;
+  visit_params(w, p);
+  return "| key | default | unit | range | meaning |\n|---|---|---|---|---|\n" + w.str();
+}
+
+}  // namespace
+
+std::string parameter_table_markdown(const std::string& type) {
+  if (type == "aftc") return table_of(AftcParams{});
+  if (type == "annc") return table_of(AnncParams{});
+  if (type == "los-pid") return table_of(LosPidParams{});
+  throw std::invalid_argument("no controller type '" + type + "' (aftc, annc, los-pid)");
+}
+
+}  // namespace coxswain
