@@ -4,15 +4,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "coxswain/core/params.hpp"
+
 namespace coxswain {
-namespace {
-
-void require_positive(double x, const char* name) {
-  if (!(x > 0.0) || !std::isfinite(x))
-    throw std::invalid_argument(std::string(name) + " must be a finite number > 0");
-}
-
-}  // namespace
 
 TrackingDifferentiator3::TrackingDifferentiator3(Td3Params p) : p_(p) {
   require_positive(p_.iota, "iota1");

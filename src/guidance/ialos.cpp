@@ -6,17 +6,9 @@
 #include <utility>
 
 #include "coxswain/core/math.hpp"
+#include "coxswain/core/params.hpp"
 
 namespace coxswain {
-namespace {
-
-void require_positive(double x, const char* name) {
-  if (!(x > 0.0) || !std::isfinite(x))
-    throw std::invalid_argument(std::string(name) + " must be a finite number > 0");
-}
-
-}  // namespace
-
 Ialos::Ialos(Path path, IalosParams p) : path_(std::move(path)), p_(p) {
   require_positive(p_.Delta, "Delta");
   require_positive(p_.k_beta, "k_beta");

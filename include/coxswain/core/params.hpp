@@ -8,6 +8,7 @@
 //   }
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 namespace coxswain {
@@ -34,5 +35,11 @@ struct Range {
   /// "a number > 0", "a number in [0, 1]", ...
   std::string describe() const;
 };
+
+/// Throws std::invalid_argument naming `name` unless x is a finite number > 0.
+inline void require_positive(double x, const char* name) {
+  if (!(x > 0.0) || !std::isfinite(x))
+    throw std::invalid_argument(std::string(name) + " must be a finite number > 0");
+}
 
 }  // namespace coxswain
