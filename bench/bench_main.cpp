@@ -11,7 +11,9 @@ using namespace coxswain;
 
 namespace {
 
-Scenario paper_scenario(const char* name = "paper/straight-weak") { return load_scenario(name); }
+Scenario paper_scenario(const char* name = "paper/straight-weak") {
+  return load_scenario(name);
+}
 
 void BM_PlantRk4Step(benchmark::State& st) {
   const Scenario s = paper_scenario();
@@ -42,9 +44,15 @@ void controller_update(benchmark::State& st, const char* type) {
     ++k;
   }
 }
-void BM_UpdateLosPid(benchmark::State& st) { controller_update(st, "los-pid"); }
-void BM_UpdateAftc(benchmark::State& st) { controller_update(st, "aftc"); }
-void BM_UpdateAnnc(benchmark::State& st) { controller_update(st, "annc"); }
+void BM_UpdateLosPid(benchmark::State& st) {
+  controller_update(st, "los-pid");
+}
+void BM_UpdateAftc(benchmark::State& st) {
+  controller_update(st, "aftc");
+}
+void BM_UpdateAnnc(benchmark::State& st) {
+  controller_update(st, "annc");
+}
 BENCHMARK(BM_UpdateLosPid);
 BENCHMARK(BM_UpdateAftc);
 BENCHMARK(BM_UpdateAnnc);
@@ -76,12 +84,18 @@ void whole_scenario(benchmark::State& st, const char* type) {
   }
   st.counters["periods"] = static_cast<double>(s.loop.periods() + 1);
   st.counters["ns_per_period"] = benchmark::Counter(
-      static_cast<double>(s.loop.periods() + 1), benchmark::Counter::kIsIterationInvariantRate |
-                                                     benchmark::Counter::kInvert);
+      static_cast<double>(s.loop.periods() + 1),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-void BM_Scenario200sLosPid(benchmark::State& st) { whole_scenario(st, "los-pid"); }
-void BM_Scenario200sAftc(benchmark::State& st) { whole_scenario(st, "aftc"); }
-void BM_Scenario200sAnnc(benchmark::State& st) { whole_scenario(st, "annc"); }
+void BM_Scenario200sLosPid(benchmark::State& st) {
+  whole_scenario(st, "los-pid");
+}
+void BM_Scenario200sAftc(benchmark::State& st) {
+  whole_scenario(st, "aftc");
+}
+void BM_Scenario200sAnnc(benchmark::State& st) {
+  whole_scenario(st, "annc");
+}
 BENCHMARK(BM_Scenario200sLosPid)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Scenario200sAftc)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Scenario200sAnnc)->Unit(benchmark::kMillisecond);

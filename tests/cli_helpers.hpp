@@ -24,8 +24,8 @@ inline std::string slurp(const std::string& path) {
 
 /// A fresh scratch directory under the system temp dir.
 inline std::filesystem::path scratch_dir(const std::string& name) {
-  auto p = std::filesystem::temp_directory_path() / ("coxswain_test_" + name + "_" +
-                                                      std::to_string(::getpid()));
+  auto p = std::filesystem::temp_directory_path() /
+           ("coxswain_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p;
@@ -34,8 +34,8 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
 /// Runs `coxswain ARGS` (ARGS already shell-quoted) and captures stdout/stderr.
 inline CliResult run_cli(const std::string& args, const std::filesystem::path& work) {
   const std::string out = (work / "stdout.txt").string(), err = (work / "stderr.txt").string();
-  const std::string cmd = std::string("'") + COXSWAIN_CLI_PATH + "' " + args + " >'" + out +
-                          "' 2>'" + err + "'";
+  const std::string cmd =
+      std::string("'") + COXSWAIN_CLI_PATH + "' " + args + " >'" + out + "' 2>'" + err + "'";
   const int rc = std::system(cmd.c_str());
   CliResult r;
   r.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;

@@ -125,12 +125,9 @@ TEST(ClosedLoop, AnncPaperCasesConvergeWithinLimits) {
 
 TEST(ClosedLoop, AftcAblationsStayFiniteAndWithinLimits) {
   const std::vector<std::vector<std::string>> ablations = {
-      {"controller.aftc.use_fcdo=false"},
-      {"controller.aftc.use_nn=false"},
-      {"controller.aftc.finite_time_aux=false"},
-      {"controller.aftc.differentiator=first_order"},
-      {"controller.aftc.beta_source=measured"},
-      {"controller.aftc.fcdo_boundary_layer=0"},
+      {"controller.aftc.use_fcdo=false"},        {"controller.aftc.use_nn=false"},
+      {"controller.aftc.finite_time_aux=false"}, {"controller.aftc.differentiator=first_order"},
+      {"controller.aftc.beta_source=measured"},  {"controller.aftc.fcdo_boundary_layer=0"},
   };
   for (const auto& sets : ablations) {
     SCOPED_TRACE(sets.front());

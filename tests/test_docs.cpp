@@ -16,9 +16,9 @@ std::string read(const std::string& rel) {
 }  // namespace
 
 TEST(DocsParameterTables, MatchTheCode) {
-  for (const auto& [type, doc] : {std::pair{"aftc", "docs/equations.md"},
-                                  std::pair{"annc", "docs/annc.md"},
-                                  std::pair{"los-pid", "docs/controllers.md"}}) {
+  for (const auto& [type, doc] :
+       {std::pair{"aftc", "docs/equations.md"}, std::pair{"annc", "docs/annc.md"},
+        std::pair{"los-pid", "docs/controllers.md"}}) {
     const std::string text = read(doc);
     const std::string table = coxswain::parameter_table_markdown(type);
     EXPECT_NE(text.find(table), std::string::npos)

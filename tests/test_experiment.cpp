@@ -58,9 +58,10 @@ void expect_png(const fs::path& p) {
 TEST(Experiment, CompareGivesOneResultPerControllerOnIdenticalDisturbances) {
   const fs::path work = scratch_dir("compare");
   const fs::path out = work / "cmp";
-  const CliResult r = run_cli("compare paper/straight-strong --controllers aftc,annc,los-pid --out '" +
-                                  out.string() + "' --set duration=30",
-                              work);
+  const CliResult r =
+      run_cli("compare paper/straight-strong --controllers aftc,annc,los-pid --out '" +
+                  out.string() + "' --set duration=30",
+              work);
   ASSERT_EQ(r.code, 0) << r.err;
   json j = json::parse(std::ifstream(out / "compare.json"));
   ASSERT_EQ(j["results"].size(), 3u);
@@ -78,7 +79,8 @@ TEST(Experiment, CompareGivesOneResultPerControllerOnIdenticalDisturbances) {
     ASSERT_EQ(a.size(), b.size()) << other;
     for (const char* col : {"t", "d_u", "d_v", "d_r"}) {
       const std::size_t ia = index_of(a[0], col), ib = index_of(b[0], col);
-      for (std::size_t k = 1; k < a.size(); ++k) ASSERT_EQ(a[k][ia], b[k][ib]) << other << " " << col << " row " << k;
+      for (std::size_t k = 1; k < a.size(); ++k)
+        ASSERT_EQ(a[k][ia], b[k][ib]) << other << " " << col << " row " << k;
     }
   }
 }

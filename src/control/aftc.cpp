@@ -240,7 +240,8 @@ Wrench AftcController::update(const Measurement& m) {
     psi_filter_.advance(g.psi_d_unwrapped, h);
     vartheta_filter_.advance(st.vartheta, h);
   }
-  if (p.use_fcdo) fcdo_.advance(m.u, m.v, m.r, applied, h, st.fcdo);  // eq. (28), applied tau (errata)
+  if (p.use_fcdo)
+    fcdo_.advance(m.u, m.v, m.r, applied, h, st.fcdo);  // eq. (28), applied tau (errata)
   if (p.use_nn) {
     theta_r_.advance(st.phi_r, st.r_tilde, h);  // eq. (51)
     theta_u_.advance(st.phi_u, st.u_tilde, h);  // eq. (64) corrected: u_tilde^2 (errata)

@@ -10,6 +10,8 @@ bool Controller::reject_nonfinite(const Measurement& m) {
   return fault_;
 }
 
-Wrench Controller::safe_command() const { return saturate(Wrench{0.0, 0.0}, ctx_.limits); }
+Wrench Controller::safe_command() const {
+  return saturate(Wrench{0.0, 0.0}, ctx_.limits);
+}
 
 }  // namespace coxswain

@@ -17,8 +17,12 @@ void DisturbancePhasors::reset(const Disturbance& d, double t, double dt) {
     for (std::size_t k = 0; k < axes[a]->count; ++k) {
       const SinusoidTerm& term = axes[a]->terms[k];
       const double angle = term.omega * t + term.phase;
-      terms_[count_++] = {term.amplitude, std::cos(angle), std::sin(angle),
-                          std::cos(0.5 * term.omega * dt), std::sin(0.5 * term.omega * dt), a};
+      terms_[count_++] = {term.amplitude,
+                          std::cos(angle),
+                          std::sin(angle),
+                          std::cos(0.5 * term.omega * dt),
+                          std::sin(0.5 * term.omega * dt),
+                          a};
     }
   }
 }

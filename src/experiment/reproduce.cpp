@@ -58,7 +58,9 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& offsets() {
   return o;
 }
 
-ordered_json num(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+ordered_json num(double v) {
+  return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr);
+}
 
 std::string fmt(double v, int prec = 3) {
   if (!std::isfinite(v)) return "n/a";
@@ -68,7 +70,9 @@ std::string fmt(double v, int prec = 3) {
   return os.str();
 }
 
-double settling(const Metrics& m, bool xe) { return xe ? m.convergence_time_xe : m.convergence_time_ye; }
+double settling(const Metrics& m, bool xe) {
+  return xe ? m.convergence_time_xe : m.convergence_time_ye;
+}
 
 }  // namespace
 
@@ -116,17 +120,20 @@ ReproduceResult reproduce_paper(const ReproduceOptions& opt) {
     const PaperClaims& cl = paper_claims().at(c);
     const double dxe = settling(n, true) - settling(a, true);
     const double dye = settling(n, false) - settling(a, false);
-    const double overshoot_pct =
-        n.overshoot_ye > 0 ? 100.0 * (n.overshoot_ye - a.overshoot_ye) / n.overshoot_ye : std::nan("");
-    jc["claims"] = {
-        {"iea_xe_aftc_lower", {{"paper", true}, {"ours", xe_order}}},
-        {"iea_ye_aftc_lower", {{"paper", true}, {"ours", ye_order}}},
-        {"xe_converges_faster_s", {{"paper", num(cl.xe_faster_s)}, {"ours", num(dxe)}}},
-        {"ye_converges_faster_s", {{"paper", num(cl.ye_faster_s)}, {"ours", num(dye)}}},
-        {"ye_overshoot_smaller_pct", {{"paper", num(cl.overshoot_smaller_pct)}, {"ours", num(overshoot_pct)}}}};
+    const double overshoot_pct = n.overshoot_ye > 0
+                                     ? 100.0 * (n.overshoot_ye - a.overshoot_ye) / n.overshoot_ye
+                                     : std::nan("");
+    jc["claims"] = {{"iea_xe_aftc_lower", {{"paper", true}, {"ours", xe_order}}},
+                    {"iea_ye_aftc_lower", {{"paper", true}, {"ours", ye_order}}},
+                    {"xe_converges_faster_s", {{"paper", num(cl.xe_faster_s)}, {"ours", num(dxe)}}},
+                    {"ye_converges_faster_s", {{"paper", num(cl.ye_faster_s)}, {"ours", num(dye)}}},
+                    {"ye_overshoot_smaller_pct",
+                     {{"paper", num(cl.overshoot_smaller_pct)}, {"ours", num(overshoot_pct)}}}};
 
-    md << "\n## " << c << (c == "curve-strong" ? " (paper's Table 4 repeats Table 1's numbers)" : "")
-       << "\n\n| metric | AFTC (ours) | AFTC (paper) | ANNC (ours) | ANNC (paper) | AFTC < ANNC (ours) |\n"
+    md << "\n## " << c
+       << (c == "curve-strong" ? " (paper's Table 4 repeats Table 1's numbers)" : "")
+       << "\n\n| metric | AFTC (ours) | AFTC (paper) | ANNC (ours) | ANNC (paper) | AFTC < ANNC "
+          "(ours) |\n"
        << "|---|---:|---:|---:|---:|---|\n"
        << "| IEA(x_e) | " << fmt(a.iea_xe) << " | " << p.aftc_xe << " | " << fmt(n.iea_xe) << " | "
        << p.annc_xe << " | " << (xe_order ? "yes" : "**no**") << " |\n"
@@ -140,12 +147,16 @@ ReproduceResult reproduce_paper(const ReproduceOptions& opt) {
        << " | - | |\n"
        << "\n| claim of the text | paper | ours | holds |\n|---|---:|---:|---|\n";
     auto claim_row = [&](const char* what, double paper, double ours, const char* unit) {
-      md << "| " << what << " | " << (std::isfinite(paper) ? fmt(paper) + unit : "not stated") << " | "
-         << fmt(ours) << unit << " | ";
-      if (!std::isfinite(ours)) md << "cannot tell (never settled) |\n";
-      else if (!std::isfinite(paper)) md << (ours > 0 ? "AFTC better" : "**AFTC not better**") << " |\n";
-      else if (ours <= 0) md << "**no** |\n";
-      else md << (ours >= 0.5 * paper && ours <= 2.0 * paper ? "yes" : "ordering only") << " |\n";
+      md << "| " << what << " | " << (std::isfinite(paper) ? fmt(paper) + unit : "not stated")
+         << " | " << fmt(ours) << unit << " | ";
+      if (!std::isfinite(ours))
+        md << "cannot tell (never settled) |\n";
+      else if (!std::isfinite(paper))
+        md << (ours > 0 ? "AFTC better" : "**AFTC not better**") << " |\n";
+      else if (ours <= 0)
+        md << "**no** |\n";
+      else
+        md << (ours >= 0.5 * paper && ours <= 2.0 * paper ? "yes" : "ordering only") << " |\n";
     };
     claim_row("x_e converges sooner by (5 % of peak)", cl.xe_faster_s, dxe, " s");
     claim_row("y_e converges sooner by (5 % of peak)", cl.ye_faster_s, dye, " s");
@@ -154,7 +165,8 @@ ReproduceResult reproduce_paper(const ReproduceOptions& opt) {
 
   if (opt.sensitivity) {
     md << "\n## Sensitivity to the initial state (not given by the paper)\n\n"
-       << "| initial state | case | IEA(x_e) AFTC | IEA(x_e) ANNC | IEA(y_e) AFTC | IEA(y_e) ANNC | "
+       << "| initial state | case | IEA(x_e) AFTC | IEA(x_e) ANNC | IEA(y_e) AFTC | IEA(y_e) ANNC "
+          "| "
           "AFTC < ANNC on both |\n|---|---|---:|---:|---:|---:|---|\n";
     int survived = 0, total = 0, xe_held = 0, ye_held = 0;
     for (const auto& [label, sets0] : offsets()) {
@@ -173,28 +185,34 @@ ReproduceResult reproduce_paper(const ReproduceOptions& opt) {
         md << "| " << label << " | " << c << " | " << fmt(a.result.metrics.iea_xe) << " | "
            << fmt(n.result.metrics.iea_xe) << " | " << fmt(a.result.metrics.iea_ye) << " | "
            << fmt(n.result.metrics.iea_ye) << " | " << (both ? "yes" : "**no**") << " |\n";
-        j["sensitivity"].push_back({{"initial_state", label},
-                                    {"overrides", sets0},
-                                    {"case", c},
-                                    {"aftc", {{"iea_xe", num(a.result.metrics.iea_xe)}, {"iea_ye", num(a.result.metrics.iea_ye)}}},
-                                    {"annc", {{"iea_xe", num(n.result.metrics.iea_xe)}, {"iea_ye", num(n.result.metrics.iea_ye)}}},
-                                    {"ordering_holds", both}});
+        j["sensitivity"].push_back(
+            {{"initial_state", label},
+             {"overrides", sets0},
+             {"case", c},
+             {"aftc",
+              {{"iea_xe", num(a.result.metrics.iea_xe)}, {"iea_ye", num(a.result.metrics.iea_ye)}}},
+             {"annc",
+              {{"iea_xe", num(n.result.metrics.iea_xe)}, {"iea_ye", num(n.result.metrics.iea_ye)}}},
+             {"ordering_holds", both}});
       }
     }
     md << "\nThe ordering AFTC < ANNC holds on both IEAs in " << survived << " of " << total
        << " runs; on IEA(x_e) alone in " << xe_held << ", on IEA(y_e) alone in " << ye_held
        << ".\n";
-    j["sensitivity_summary"] = {{"runs", total}, {"both", survived}, {"iea_xe", xe_held}, {"iea_ye", ye_held}};
+    j["sensitivity_summary"] = {
+        {"runs", total}, {"both", survived}, {"iea_xe", xe_held}, {"iea_ye", ye_held}};
   }
   md << "\n## Inconsistencies in the paper itself\n\n"
      << "- Table 4 (curve, strong interference) repeats Table 1's numbers exactly, and its caption "
         "says \"weak interference\" under Section 6.2.\n"
      << "- Sec. 6.2.1 says \"under weak interference, the model has about 20 % deviation\" in the "
         "strong-interference section.\n"
-     << "- The Sec. 6.2.1 gain list is cut off after \"k_u = 10.01\"; we take k_u = 10.01 as printed "
+     << "- The Sec. 6.2.1 gain list is cut off after \"k_u = 10.01\"; we take k_u = 10.01 as "
+        "printed "
         "and the Sec. 6.1.1 values for the gains not shown (docs/reproduction.md).\n";
   res.markdown = md.str();
-  j["duration_override"] = opt.duration_override > 0 ? ordered_json(opt.duration_override) : ordered_json(nullptr);
+  j["duration_override"] =
+      opt.duration_override > 0 ? ordered_json(opt.duration_override) : ordered_json(nullptr);
   res.json = j.dump(2);
   write_file_atomic((fs::path(opt.out_dir) / "tables.json").string(), res.json + "\n");
   write_file_atomic((fs::path(opt.out_dir) / "tables.md").string(), res.markdown);

@@ -68,8 +68,8 @@ PolylinePath::PolylinePath(std::vector<Waypoint> waypoints, double corner_radius
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const double start_cut = cut[i], end_cut = cut[i + 1];
     const double line_len = len[i] - start_cut - end_cut;
-    segments_.push_back({s, waypoints_[i].x + hx[i] * start_cut, waypoints_[i].y + hy[i] * start_cut,
-                         hx[i], hy[i], 0.0});
+    segments_.push_back({s, waypoints_[i].x + hx[i] * start_cut,
+                         waypoints_[i].y + hy[i] * start_cut, hx[i], hy[i], 0.0});
     s += line_len;
     if (i + 2 < n && radius[i + 1] > 0.0) {
       const double kappa = (turn[i + 1] > 0 ? 1.0 : -1.0) / radius[i + 1];
@@ -106,10 +106,14 @@ PathPoint evaluate(const Path& path, double theta) {
 
 const char* path_type_name(const Path& path) {
   switch (path.index()) {
-    case 0: return "straight";
-    case 1: return "sine";
-    case 2: return "circle";
-    default: return "waypoints";
+    case 0:
+      return "straight";
+    case 1:
+      return "sine";
+    case 2:
+      return "circle";
+    default:
+      return "waypoints";
   }
 }
 

@@ -79,15 +79,16 @@ YAML::Node MapReader::node(const char* key) {
   return node_[key];
 }
 
-void MapReader::number(const char* key, double& out, Range range, const char* unit,
-                       const char*) {
+void MapReader::number(const char* key, double& out, Range range, const char* unit, const char*) {
   const YAML::Node n = node(key);
   if (!n.IsDefined() || n.IsNull()) return;
   double v;
   if (!scalar_number(n, key_path(key), ctx_, v)) return;
   if (!range.contains(v)) {
-    std::string u = (unit && *unit && std::string(unit) != "-") ? std::string(" (") + unit + ")" : "";
-    ctx_.error(n, key_path(key), "found " + describe_node(n) + ", expected " + range.describe() + u);
+    std::string u =
+        (unit && *unit && std::string(unit) != "-") ? std::string(" (") + unit + ")" : "";
+    ctx_.error(n, key_path(key),
+               "found " + describe_node(n) + ", expected " + range.describe() + u);
     return;
   }
   out = v;

@@ -65,7 +65,6 @@ class MapReader {
 };
 
 /// Parses a scalar as a finite double; reports and returns false otherwise.
-bool scalar_number(const YAML::Node& n, const std::string& key_path, ReadContext& ctx,
-                   double& out);
+bool scalar_number(const YAML::Node& n, const std::string& key_path, ReadContext& ctx, double& out);
 
 }  // namespace coxswain::detail

@@ -72,7 +72,8 @@ bool ClosedLoop::step() {
   // A controller whose guidance ran away (e.g. a path-variable gain beyond forward Euler's limit
   // drives theta to 1e300) is not following any path, although the vessel is still inside the
   // bounds: stop as diverged before such errors reach the metrics or the record.
-  if (!(std::abs(g.x_e) <= cfg_.bounds.max_position && std::abs(g.y_e) <= cfg_.bounds.max_position)) {
+  const double max_error = cfg_.bounds.max_position;
+  if (!(std::abs(g.x_e) <= max_error && std::abs(g.y_e) <= max_error)) {  // NaN too
     result_.status = RunStatus::diverged;
     result_.reason = "tracking error x_e or y_e beyond bounds.max_position (guidance diverged)";
     result_.diverged_state = s;

@@ -19,15 +19,25 @@ void* operator new(std::size_t n) {
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new[](std::size_t n) {
+  return operator new(n);
+}
 void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
   ++g_allocations;
   return std::malloc(n ? n : 1);
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 using namespace coxswain;
 
@@ -62,8 +72,7 @@ TEST(NoAllocationCounter, CountsAllocations) {  // the counter itself works
   EXPECT_EQ(g_allocations.load() - before, 1);
 }
 
-INSTANTIATE_TEST_SUITE_P(Controllers, NoAllocation,
-                         ::testing::Values("aftc", "annc", "los-pid"),
+INSTANTIATE_TEST_SUITE_P(Controllers, NoAllocation, ::testing::Values("aftc", "annc", "los-pid"),
                          [](const auto& info) {
                            std::string n = info.param;
                            std::replace(n.begin(), n.end(), '-', '_');

@@ -69,7 +69,7 @@ struct AftcParams {
   // Beyond the paper: upper bounds of Theta_r_hat, Theta_u_hat (projection); 0 = none (paper).
   double Theta_r_max = 0.0;
   double Theta_u_max = 0.0;
-  double beta_hat0 = 0.0;     // beta_hat(0) (rad), eq. (18)
+  double beta_hat0 = 0.0;  // beta_hat(0) (rad), eq. (18)
 
   Td3Params td3;    // iota1, a1, a2, a3 of eq. (47)
   Td2Params td2;    // iota2, a4, a5 of eq. (48)

@@ -16,8 +16,8 @@ namespace coxswain {
 /// Everything a controller may know besides the measurements.
 struct ControllerContext {
   Path path = StraightLine{};
-  VesselParams nominal;   // the nominal model M, C(v), D (not the deviated truth)
-  ActuatorLimits limits;  // its own actuators' limits (eq. 6)
+  VesselParams nominal;          // the nominal model M, C(v), D (not the deviated truth)
+  ActuatorLimits limits;         // its own actuators' limits (eq. 6)
   double control_period = 0.01;  // h (s): internal states are integrated once per period
   double u_d = 1.0;              // desired surge speed (m/s); constant, so u_d_dot = 0 (errata)
 };

@@ -9,13 +9,13 @@
 namespace coxswain {
 
 struct LosPidParams {
-  double lookahead = 10.0;  // Delta (m), > 0
-  double k_s = 10.0;        // along-track gain of the path-variable law (1/s), eq. (19), >= 0
-  double omega_psi = 1.0;   // heading loop natural frequency (rad/s), > 0
-  double zeta_psi = 1.0;    // heading loop damping ratio, > 0
+  double lookahead = 10.0;    // Delta (m), > 0
+  double k_s = 10.0;          // along-track gain of the path-variable law (1/s), eq. (19), >= 0
+  double omega_psi = 1.0;     // heading loop natural frequency (rad/s), > 0
+  double zeta_psi = 1.0;      // heading loop damping ratio, > 0
   double integral_psi = 0.1;  // integral corner as a fraction of omega_psi, >= 0
-  double omega_u = 1.0;     // surge loop bandwidth (rad/s), > 0
-  double integral_u = 0.2;  // integral corner as a fraction of omega_u, >= 0
+  double omega_u = 1.0;       // surge loop bandwidth (rad/s), > 0
+  double integral_u = 0.2;    // integral corner as a fraction of omega_u, >= 0
 };
 
 template <class V>

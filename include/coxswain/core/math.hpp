@@ -17,10 +17,14 @@ inline double wrap_to_pi(double a) {
 
 /// Returns the angle equal to `a` modulo 2*pi that lies closest to `reference`:
 /// removes the 2*pi jumps of an angle sequence (errata: unwrap psi_d before the TD).
-inline double unwrap_near(double a, double reference) { return reference + wrap_to_pi(a - reference); }
+inline double unwrap_near(double a, double reference) {
+  return reference + wrap_to_pi(a - reference);
+}
 
 /// sign(x) with sign(0) = 0, as used in eqs. (28)-(29), (53).
-inline double sign(double x) { return static_cast<double>((x > 0.0) - (x < 0.0)); }
+inline double sign(double x) {
+  return static_cast<double>((x > 0.0) - (x < 0.0));
+}
 
 /// |x|^p sign(x), element of eq. (28). exp(p log|x|) rather than pow(): the same value to a few
 /// ulps at half the cost (it sits in the observer's inner step, three times per period).
@@ -38,9 +42,13 @@ inline double norm2(double a, double b) {
   return std::hypot(a, b);
 }
 
-inline double clamp(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
+inline double clamp(double x, double lo, double hi) {
+  return x < lo ? lo : (x > hi ? hi : x);
+}
 
-inline double square(double x) { return x * x; }
+inline double square(double x) {
+  return x * x;
+}
 
 /// (1 - cos x)/x, finite at 0 (removable singularity, errata on eq. (24)).
 inline double one_minus_cos_over_x(double x) {

@@ -20,11 +20,11 @@ struct Range {
   bool lo_open = true, hi_open = true;
 
   static Range any() { return {}; }
-  static Range positive() { return {0.0, INFINITY, true, true}; }   // (0, inf)
+  static Range positive() { return {0.0, INFINITY, true, true}; }      // (0, inf)
   static Range nonnegative() { return {0.0, INFINITY, false, true}; }  // [0, inf)
   static Range closed(double a, double b) { return {a, b, false, false}; }
   static Range open(double a, double b) { return {a, b, true, true}; }
-  static Range above(double a) { return {a, INFINITY, true, true}; }   // (a, inf)
+  static Range above(double a) { return {a, INFINITY, true, true}; }  // (a, inf)
 
   bool contains(double x) const {
     if (!std::isfinite(x)) return false;

@@ -11,10 +11,10 @@ namespace coxswain {
 inline constexpr double kMinPathSpeed = 1e-9;
 
 struct PathFrame {
-  double gamma_p = 0.0;        // path course, eq. (9) (rad)
-  double dgamma_dtheta = 0.0;  // d gamma_p / d theta from p' and p'' (rad per unit theta)
-  double path_speed = 1.0;     // |p'(theta)| (m per unit theta)
-  double x_e = 0.0, y_e = 0.0; // along- and cross-track error, eq. (10) (m)
+  double gamma_p = 0.0;         // path course, eq. (9) (rad)
+  double dgamma_dtheta = 0.0;   // d gamma_p / d theta from p' and p'' (rad per unit theta)
+  double path_speed = 1.0;      // |p'(theta)| (m per unit theta)
+  double x_e = 0.0, y_e = 0.0;  // along- and cross-track error, eq. (10) (m)
 };
 
 /// eqs. (9)-(10) at path variable theta for position (x, y); gamma_p's rate comes from the exact
@@ -29,7 +29,7 @@ inline PathFrame path_frame(const Path& path, double theta, double x, double y) 
     f.gamma_p = 0.0;
     f.dgamma_dtheta = 0.0;
   } else {
-    f.gamma_p = std::atan2(p.dy, p.dx);                          // eq. (9)
+    f.gamma_p = std::atan2(p.dy, p.dx);  // eq. (9)
     f.dgamma_dtheta = (p.dx * p.ddy - p.dy * p.ddx) / speed2;
   }
   // cos and sin of gamma_p straight from the unit tangent: no trigonometric call.

@@ -20,10 +20,10 @@ struct Metrics {
   double convergence_time_xe = 0.0;
   double convergence_time_ye = 0.0;
   double overshoot_ye = 0.0;  // largest excursion of y_e past the path, opposite the start side (m)
-  double rms_ye_tail = 0.0;      // over the last 20 % of the run (m)
-  double max_abs_ye_tail = 0.0;  // (m)
-  double max_abs_tau_u = 0.0;    // applied (N)
-  double max_abs_tau_r = 0.0;    // applied (N m)
+  double rms_ye_tail = 0.0;   // over the last 20 % of the run (m)
+  double max_abs_ye_tail = 0.0;           // (m)
+  double max_abs_tau_u = 0.0;             // applied (N)
+  double max_abs_tau_r = 0.0;             // applied (N m)
   double saturated_fraction_tau_u = 0.0;  // share of periods with the command outside the limits
   double saturated_fraction_tau_r = 0.0;
   double tv_tau_u = 0.0;  // total variation sum |tau_u[k+1] - tau_u[k]| of the applied input (N)

@@ -23,18 +23,18 @@ struct ControllerSpec {
 };
 
 struct OutputSpec {
-  bool stream = false;          // write timeseries.csv while running (memory flat in duration)
+  bool stream = false;  // write timeseries.csv while running (memory flat in duration)
   std::size_t stream_chunk_rows = 4096;
-  bool lyapunov = true;         // AFTC runs: evaluate the Lyapunov monitor (column lyapunov_V)
+  bool lyapunov = true;  // AFTC runs: evaluate the Lyapunov monitor (column lyapunov_V)
 };
 
 struct Scenario {
   std::string file;  // where it was loaded from ("<built-in>" for the default)
   std::string name;
   std::string description;
-  LoopConfig loop;             // duration, control period, integrator, recording, bounds, metrics
-  std::string vessel_preset;   // name of the preset the vessel started from ("" if none)
-  PlantTruth truth;            // nominal parameters, deviation, limits, disturbance
+  LoopConfig loop;            // duration, control period, integrator, recording, bounds, metrics
+  std::string vessel_preset;  // name of the preset the vessel started from ("" if none)
+  PlantTruth truth;           // nominal parameters, deviation, limits, disturbance
   std::string disturbance_preset;
   VesselState initial;
   Path path = StraightLine{};
@@ -47,7 +47,8 @@ const std::vector<std::string>& controller_types();
 
 /// Loads and validates a scenario file; `overrides` are "dotted.key=value" (--set). Throws
 /// ScenarioError listing every problem.
-Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides = {});
+Scenario load_scenario_file(const std::string& path,
+                            const std::vector<std::string>& overrides = {});
 /// Same from YAML text; `source` names it in messages.
 Scenario load_scenario_text(const std::string& yaml, const std::string& source,
                             const std::vector<std::string>& overrides = {});
@@ -55,7 +56,8 @@ Scenario load_scenario_text(const std::string& yaml, const std::string& source,
 /// Loads a SCENARIO argument: an existing file, or the name of a shipped scenario such as
 /// "paper/straight-weak" (compiled into the library, so it works from any install). Throws
 /// ScenarioError if it is neither.
-Scenario load_scenario(const std::string& name_or_file, const std::vector<std::string>& overrides = {});
+Scenario load_scenario(const std::string& name_or_file,
+                       const std::vector<std::string>& overrides = {});
 /// Names of the shipped scenarios ("paper/straight-weak", ...).
 std::vector<std::string> shipped_scenarios();
 /// YAML text of a shipped scenario, or nullptr.
@@ -63,6 +65,7 @@ const char* shipped_scenario_text(const std::string& name);
 
 /// Builds the scenario's controller (or `type_override` if not empty) from what a vessel's
 /// computer knows: the path, the nominal model, its limits, its period. Never the truth.
-std::unique_ptr<Controller> make_controller(const Scenario& s, const std::string& type_override = "");
+std::unique_ptr<Controller> make_controller(const Scenario& s,
+                                            const std::string& type_override = "");
 
 }  // namespace coxswain

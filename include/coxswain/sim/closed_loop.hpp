@@ -13,9 +13,9 @@ namespace coxswain {
 
 /// Limits beyond which a run counts as diverged (besides any non-finite state).
 struct DivergenceBounds {
-  double max_position = 1e6;  // |x|, |y| (m)
-  double max_speed = 50.0;    // |u|, |v| (m/s)
-  double max_yaw_rate = 20.0; // |r| (rad/s)
+  double max_position = 1e6;   // |x|, |y| (m)
+  double max_speed = 50.0;     // |u|, |v| (m/s)
+  double max_yaw_rate = 20.0;  // |r| (rad/s)
 };
 
 struct LoopConfig {
@@ -23,7 +23,7 @@ struct LoopConfig {
   double control_period = 0.01;  // h (s)
   int substeps = 1;              // plant steps per control period
   IntegratorMethod integrator = IntegratorMethod::rk4;
-  int record_every = 1;          // record every k-th control period
+  int record_every = 1;  // record every k-th control period
   DivergenceBounds bounds;
   MetricsConfig metrics;
   /// Number of control periods, round(duration / h).
@@ -49,12 +49,12 @@ struct MonitorSummary {
 
 struct RunResult {
   RunStatus status = RunStatus::ok;
-  std::string reason;       // why it diverged
-  double t_end = 0.0;       // time of the last completed period (s)
-  VesselState final_state;  // last state inside the bounds
+  std::string reason;          // why it diverged
+  double t_end = 0.0;          // time of the last completed period (s)
+  VesselState final_state;     // last state inside the bounds
   VesselState diverged_state;  // the first state outside them (when diverged)
   Metrics metrics;
-  long fault_periods = 0;   // periods in which the controller raised its fault flag
+  long fault_periods = 0;  // periods in which the controller raised its fault flag
   std::optional<MonitorSummary> monitor;
 };
 

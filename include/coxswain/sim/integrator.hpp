@@ -13,10 +13,10 @@ enum class IntegratorMethod { rk4, euler };
 
 /// The truth side of a simulation: what the controller never sees.
 struct PlantTruth {
-  VesselParams params;        // true nominal parameters
-  ModelDeviation deviation;   // f_bar = (1 + k) f, Remark 1
-  ActuatorLimits limits;      // true actuator limits, eq. (6)
-  Disturbance disturbance;    // b(t), eqs. (94)-(95)
+  VesselParams params;       // true nominal parameters
+  ModelDeviation deviation;  // f_bar = (1 + k) f, Remark 1
+  ActuatorLimits limits;     // true actuator limits, eq. (6)
+  Disturbance disturbance;   // b(t), eqs. (94)-(95)
 };
 
 inline VesselState axpy(const VesselState& s, double a, const VesselState& d) {

@@ -21,14 +21,15 @@ class Recorder {
   Recorder(std::vector<std::string> columns, std::size_t capacity_rows, RowSink* sink = nullptr);
 
   /// Space for the next row, columns() values. Flushes a full chunk to the sink first; in memory
-  /// mode, a full buffer drops further rows (capacity is sized for the run, so this is a bug guard).
+  /// mode, a full buffer drops further rows (capacity is sized for the run, so this is a bug
+  /// guard).
   double* next_row();
   /// Hands the buffered rows to the sink (no-op in memory mode).
   void flush();
 
   const std::vector<std::string>& column_names() const { return columns_; }
   std::size_t columns() const { return columns_.size(); }
-  std::size_t rows() const { return rows_; }                  // rows now in memory
+  std::size_t rows() const { return rows_; }                   // rows now in memory
   std::size_t total_rows() const { return flushed_ + rows_; }  // rows recorded in all
   std::span<const double> data() const { return {data_.data(), rows_ * columns()}; }
   std::size_t column_index(const std::string& name) const;  // npos if absent

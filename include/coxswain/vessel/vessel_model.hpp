@@ -49,8 +49,8 @@ struct NominalAccel {
   double f_u, f_v, f_r;
 };
 inline NominalAccel nominal_accel(const VesselParams& p, double u, double v, double r) {
-  return {(p.m22 * v * r - p.d11 * u) / p.m11,        // eq. (5), f_u
-          (-p.m11 * u * r - p.d22 * v) / p.m22,       // eq. (5), f_v
+  return {(p.m22 * v * r - p.d11 * u) / p.m11,             // eq. (5), f_u
+          (-p.m11 * u * r - p.d22 * v) / p.m22,            // eq. (5), f_v
           ((p.m11 - p.m22) * u * v - p.d33 * r) / p.m33};  // eq. (5) corrected: /m33 (errata)
 }
 
