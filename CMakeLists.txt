@@ -12,6 +12,28 @@ endif()
 option(COXSWAIN_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(COXSWAIN_BUILD_BENCH "Build the Google Benchmark executable" ON)
 option(COXSWAIN_BUILD_CLI "Build the coxswain command-line tool" ON)
+option(COXSWAIN_WITH_MPI "Campaigns across processes with MPI (coxswain campaign under mpirun)" OFF)
+# Hardening (docs/reliability.md, tools/ci-hardening.sh): sanitizers for every target, and the
+# libFuzzer target fuzz/fuzz_scenario (clang only).
+set(COXSWAIN_SANITIZE "" CACHE STRING
+    "Sanitizers for every target, e.g. address,undefined (ON means address,undefined)")
+option(COXSWAIN_BUILD_FUZZ "Build the libFuzzer target fuzz_scenario (needs clang)" OFF)
+if(COXSWAIN_SANITIZE STREQUAL "ON" OR COXSWAIN_SANITIZE STREQUAL "TRUE")
+  set(COXSWAIN_SANITIZE "address,undefined")
+endif()
+if(COXSWAIN_SANITIZE AND NOT COXSWAIN_SANITIZE MATCHES "^(OFF|FALSE|NO|0)$")
+  add_compile_options(-fsanitize=${COXSWAIN_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${COXSWAIN_SANITIZE})
+else()
+  set(COXSWAIN_SANITIZE "")
+endif()
+if(COXSWAIN_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "COXSWAIN_BUILD_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage feedback from the whole library
+endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -24,6 +46,7 @@ target_compile_options(coxswain_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
 file(GLOB_RECURSE COXSWAIN_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER COXSWAIN_LIB_SOURCES EXCLUDE REGEX "/src/app/")
+list(FILTER COXSWAIN_LIB_SOURCES EXCLUDE REGEX "/src/experiment/campaign_mpi\\.cpp$")
 file(GLOB_RECURSE COXSWAIN_SCENARIO_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/*.yaml)
 set(COXSWAIN_EMBEDDED ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_scenarios.cpp)
 add_custom_command(OUTPUT ${COXSWAIN_EMBEDDED}
@@ -41,12 +64,27 @@ target_link_libraries(coxswain PRIVATE yaml-cpp nlohmann_json::nlohmann_json
 target_compile_definitions(coxswain PRIVATE
   COXSWAIN_VERSION="${PROJECT_VERSION}")
 set_target_properties(coxswain PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME coxswain)
+# Campaign samples must be the same doubles everywhere: no fused multiply-add (docs/campaigns.md).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/experiment/campaign_random.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+endif()
+
+# MPI transport for campaigns: a separate library, so that libcoxswain itself never needs MPI.
+if(COXSWAIN_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  add_library(coxswain_mpi STATIC src/experiment/campaign_mpi.cpp)
+  target_link_libraries(coxswain_mpi PUBLIC coxswain MPI::MPI_CXX PRIVATE coxswain_warnings)
+  target_compile_definitions(coxswain_mpi PUBLIC COXSWAIN_WITH_MPI=1)
+endif()
 
 if(COXSWAIN_BUILD_CLI)
   file(GLOB COXSWAIN_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
   add_executable(coxswain_cli ${COXSWAIN_APP_SOURCES})
   set_target_properties(coxswain_cli PROPERTIES OUTPUT_NAME coxswain)
   target_link_libraries(coxswain_cli PRIVATE coxswain nlohmann_json::nlohmann_json coxswain_warnings)
+  if(COXSWAIN_WITH_MPI)
+    target_link_libraries(coxswain_cli PRIVATE coxswain_mpi)
+  endif()
   target_compile_definitions(coxswain_cli PRIVATE
     COXSWAIN_VERSION_STRING="${PROJECT_VERSION}"
     COXSWAIN_SCRIPT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts"
@@ -74,7 +112,18 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/coxswainConfig.cmake
 if(COXSWAIN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  if(COXSWAIN_WITH_MPI AND TARGET coxswain_tests)
+    # tests/test_campaign.cpp then also compares a run under mpirun with the threaded run.
+    target_compile_definitions(coxswain_tests PRIVATE COXSWAIN_TEST_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
 endif()
 if(COXSWAIN_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(COXSWAIN_SANITIZE)
+  # A sanitized static library needs the sanitizer runtime wherever it is linked (installed too).
+  target_link_options(coxswain INTERFACE -fsanitize=${COXSWAIN_SANITIZE})
+endif()
+if(COXSWAIN_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

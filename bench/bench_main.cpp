@@ -1,8 +1,12 @@
 // coxswain_bench: speed targets live here, never in unit tests (docs/performance.md).
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
+#include <fstream>
 #include <memory>
+#include <string>
 
+#include "coxswain/experiment/campaign.hpp"
 #include "coxswain/experiment/run.hpp"
 #include "coxswain/scenario/scenario.hpp"
 #include "coxswain/sim/closed_loop.hpp"
@@ -99,6 +103,25 @@ void BM_Scenario200sAnnc(benchmark::State& st) {
 BENCHMARK(BM_Scenario200sLosPid)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Scenario200sAftc)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Scenario200sAnnc)->Unit(benchmark::kMillisecond);
+
+/// A 1,000-run Monte Carlo campaign of the 200 s straight-weak case (initial offset and yaw
+/// deviation sampled), on the given number of threads, without output files.
+void BM_Campaign1000(benchmark::State& st) {
+  const auto file = std::filesystem::temp_directory_path() / "coxswain_bench_campaign.yaml";
+  std::ofstream(file) << shipped_scenario_text("paper/straight-weak")
+                      << "campaign:\n  vary:\n    initial_state.y: {uniform: [-10, 10]}\n"
+                         "    vessel.deviation.k_r: {uniform: [0.0, 0.2]}\n";
+  CampaignOptions opt;
+  opt.scenario = file.string();
+  opt.runs = 1000;
+  opt.seed = 1;
+  opt.threads = static_cast<int>(st.range(0));
+  for (auto _ : st) {
+    const CampaignResult r = run_campaign(opt);
+    benchmark::DoNotOptimize(r.counts);
+  }
+}
+BENCHMARK(BM_Campaign1000)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 

@@ -1,6 +1,11 @@
 // coxswain: the command-line tool. Thin: parses arguments, calls the library, maps outcomes to
 // exit codes (0 ok, 2 invalid input or usage, 3 simulation diverged, 4 output error).
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -9,9 +14,11 @@
 #include <string>
 #include <vector>
 
+#include "coxswain/experiment/campaign.hpp"
 #include "coxswain/experiment/output.hpp"
 #include "coxswain/experiment/reproduce.hpp"
 #include "coxswain/experiment/run.hpp"
+#include "coxswain/scenario/parameter_docs.hpp"
 #include "coxswain/scenario/scenario.hpp"
 
 namespace fs = std::filesystem;
@@ -34,7 +41,12 @@ void print_summary(const Scenario& s, const RunArtifacts& run) {
   if (run.result.monitor)
     std::printf("  %-26s %.6g -> %.6g (max %.6g)\n", "lyapunov_V", run.result.monitor->initial,
                 run.result.monitor->final, run.result.monitor->max);
-  for (const auto& w : run.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+}
+
+/// Step-size warnings, printed before a run starts (they are in summary.json too).
+void print_warnings(const Scenario& s, const std::string& type, const std::string& prefix = "") {
+  for (const auto& w : step_size_warnings(s, type))
+    std::fprintf(stderr, "warning: %s%s\n", prefix.c_str(), w.c_str());
 }
 
 std::vector<std::string> split_list(const std::string& s) {
@@ -76,6 +88,146 @@ int run_plot(const std::string& dir) {
   if (rc == -1) return kOutputError;
   const int code = WIFEXITED(rc) ? WEXITSTATUS(rc) : kOutputError;
   return code == 0 ? kOk : (code == 2 ? kInvalid : kOutputError);
+}
+
+// ---------------------------------------------------------------- campaign
+
+std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void on_stop_signal(int sig) {
+  g_signal = sig;
+  g_stop.store(true);
+}
+
+/// SIGINT and SIGTERM stop the campaign after the running runs; a second one ends it at once.
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+std::string clock_text(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "--:--";
+  const long s = std::lround(seconds);
+  char buf[32];
+  if (s >= 3600)
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
+  return buf;
+}
+
+/// The progress bar on stderr: runs done, rate and ETA; redrawn at most 10 times a second.
+class ProgressBar {
+ public:
+  using Clock = std::chrono::steady_clock;
+  explicit ProgressBar(bool on) : on_(on), start_(Clock::now()) {}
+  void update(const CampaignProgress& p) {
+    if (!on_) return;
+    const auto now = Clock::now();
+    if (drawn_ && p.done_now < p.todo_now && now - last_ < std::chrono::milliseconds(100)) return;
+    last_ = now;
+    drawn_ = true;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double rate = elapsed > 0 ? static_cast<double>(p.done_now) / elapsed : 0.0;
+    const double eta = rate > 0 ? static_cast<double>(p.todo_now - p.done_now) / rate : -1.0;
+    const double frac = p.total ? static_cast<double>(p.done) / static_cast<double>(p.total) : 1.0;
+    constexpr int kWidth = 28;
+    const int fill = static_cast<int>(frac * kWidth);
+    std::string bar(static_cast<std::size_t>(fill), '#');
+    bar.append(static_cast<std::size_t>(kWidth - fill), '.');
+    std::fprintf(
+        stderr, "\r[%s] %llu/%llu %3.0f%%  %.1f runs/s  ETA %s  diverged %llu  invalid %llu ",
+        bar.c_str(), static_cast<unsigned long long>(p.done),
+        static_cast<unsigned long long>(p.total), 100.0 * frac, rate, clock_text(eta).c_str(),
+        static_cast<unsigned long long>(p.diverged), static_cast<unsigned long long>(p.invalid));
+    std::fflush(stderr);
+  }
+  void finish() {
+    if (drawn_) std::fputc('\n', stderr);
+    drawn_ = false;
+  }
+
+ private:
+  bool on_, drawn_ = false;
+  Clock::time_point start_, last_;
+};
+
+struct CampaignArgs {
+  std::string scenario, out_dir;
+  std::vector<std::string> sets;
+  long long runs = 0;
+  std::uint64_t seed = 0;
+  int threads = 0;
+  bool runs_given = false, seed_given = false, resume = false, quiet = false, force = false;
+};
+
+int run_campaign_command([[maybe_unused]] int argc, [[maybe_unused]] char** argv,
+                         const CampaignArgs& a) {
+  const bool primary = launcher_rank() == 0;  // under mpirun only rank 0 speaks
+  std::unique_ptr<CampaignTransport> transport;
+  ProgressBar bar(!a.quiet && primary && ::isatty(STDERR_FILENO));
+  auto fail = [&](const char* what, int code) {
+    bar.finish();
+    if (primary) std::fprintf(stderr, "error: %s\n", what);
+    return code;
+  };
+  try {
+#ifdef COXSWAIN_WITH_MPI
+    transport = make_mpi_transport(argc, argv);
+#endif
+    CampaignOptions opt;
+    opt.scenario = a.scenario;
+    opt.overrides = a.sets;
+    if (a.runs_given) opt.runs = a.runs;
+    if (a.seed_given) opt.seed = a.seed;
+    opt.threads = a.threads;
+    opt.out_dir = a.out_dir.empty() ? "out/campaign" : a.out_dir;
+    opt.resume = a.resume;
+    opt.force = a.force;
+    opt.cancel = &g_stop;
+    opt.transport = transport.get();
+    opt.progress = [&bar](const CampaignProgress& p) { bar.update(p); };
+    install_stop_handlers();
+    const CampaignResult r = run_campaign(opt);
+    bar.finish();
+    if (primary) {
+      const CampaignPlan& p = r.plan;
+      std::printf("campaign   %s: %llu runs (%llu grid point%s x %llu), seed %llu\n",
+                  p.name.c_str(), static_cast<unsigned long long>(p.total_runs),
+                  static_cast<unsigned long long>(p.grid_points), p.grid_points == 1 ? "" : "s",
+                  static_cast<unsigned long long>(p.runs_per_point),
+                  static_cast<unsigned long long>(p.seed));
+      std::printf("runs       %llu done (%llu resumed): ok %llu, diverged %llu, invalid %llu\n",
+                  static_cast<unsigned long long>(r.counts.done),
+                  static_cast<unsigned long long>(r.resumed),
+                  static_cast<unsigned long long>(r.counts.ok),
+                  static_cast<unsigned long long>(r.counts.diverged),
+                  static_cast<unsigned long long>(r.counts.invalid));
+      std::printf("written    %s/runs.csv, %s/campaign.json\n", opt.out_dir.c_str(),
+                  opt.out_dir.c_str());
+      for (const auto& m : r.messages) std::fprintf(stderr, "invalid %s\n", m.c_str());
+      if (!r.complete)
+        std::fprintf(stderr, "stopped: %llu of %llu runs done; complete them with --resume\n",
+                     static_cast<unsigned long long>(r.counts.done),
+                     static_cast<unsigned long long>(r.counts.total));
+    }
+    if (!r.complete) return g_signal ? 128 + g_signal : 1;
+    if (r.counts.invalid) return kInvalid;
+    return r.counts.diverged ? kDiverged : kOk;
+  } catch (const ScenarioError& e) {
+    return fail(e.what(), kInvalid);
+  } catch (const OutputError& e) {
+    return fail(e.what(), kOutputError);
+  } catch (const std::invalid_argument& e) {
+    return fail(e.what(), kInvalid);
+  } catch (const std::exception& e) {
+    return fail(e.what(), kOutputError);
+  }
 }
 
 }  // namespace
@@ -123,6 +275,27 @@ int main(int argc, char** argv) {
 
   auto* list = app.add_subcommand("list", "list the shipped scenarios");
 
+  auto* keys = app.add_subcommand("keys", "print a controller's parameters (key, default, unit, range)");
+  std::string keys_type = "aftc";
+  keys->add_option("controller", keys_type, "aftc, annc or los-pid")->check(CLI::IsMember(controller_types()));
+
+  CampaignArgs ca;
+  auto* campaign = app.add_subcommand(
+      "campaign", "Monte Carlo runs and sweeps from the scenario's campaign section");
+  campaign->add_option("scenario", ca.scenario, "scenario file or shipped name")->required();
+  auto* runs_opt =
+      campaign->add_option("--runs", ca.runs, "runs per grid point (default: the section's runs)");
+  auto* seed_opt =
+      campaign->add_option("--seed", ca.seed, "seed (default: the section's seed, else 1)");
+  campaign->add_option("--threads", ca.threads, "worker threads (default: one per core)");
+  campaign->add_option("--out", ca.out_dir, "output directory (default out/campaign)");
+  campaign->add_option("--set", ca.sets,
+                       "override a scalar for every run: dotted.key=value (repeatable)");
+  campaign->add_flag("--resume", ca.resume, "complete the interrupted campaign in --out");
+  campaign->add_flag("--quiet", ca.quiet, "no progress bar");
+  campaign->add_flag("--force", ca.force,
+                     "overwrite earlier results in --out; allow a grid above the cap");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -136,15 +309,26 @@ int main(int argc, char** argv) {
       return kOk;
     }
     if (*plot) return run_plot(plot_dir);
+    if (*keys) {
+      std::printf("%s", parameter_table_markdown(keys_type).c_str());
+      return kOk;
+    }
+    if (*campaign) {
+      ca.runs_given = runs_opt->count() > 0;
+      ca.seed_given = seed_opt->count() > 0;
+      return run_campaign_command(argc, argv, ca);
+    }
     if (*validate) {
       const Scenario s = load_scenario(scenario_arg, sets);
       (void)make_controller(s);  // controller parameters are checked when it is built
+      print_warnings(s, "");
       std::printf("%s: ok (%s, controller %s)\n", s.file.c_str(), s.name.c_str(),
                   s.controller.type.c_str());
       return kOk;
     }
     if (*run) {
       const Scenario s = load_scenario(scenario_arg, sets);
+      print_warnings(s, controller);
       if (!out_dir.empty()) prepare_output_dir(out_dir, {"timeseries.csv", "summary.json"}, force);
       const RunArtifacts r = run_scenario(s, controller, out_dir);
       print_summary(s, r);
@@ -157,6 +341,7 @@ int main(int argc, char** argv) {
       for (const auto& t : types)
         if (std::find(controller_types().begin(), controller_types().end(), t) == controller_types().end())
           throw ScenarioError({{"--controllers", 0, 0, "", "unknown controller '" + t + "' (aftc, annc, los-pid)"}});
+      for (const auto& t : types) print_warnings(s, t, t + ": ");
       if (!out_dir.empty()) prepare_output_dir(out_dir, {"compare.json", "compare.md"}, force);
       const CompareResult c = compare_controllers(s, types, out_dir);
       std::printf("%s", c.markdown.c_str());

@@ -19,10 +19,14 @@ LosPidController::LosPidController(ControllerContext ctx, LosPidParams params)
 }
 
 void LosPidController::reset(const Measurement& m) {
-  theta_ = initial_theta(ctx_.path, m.x, m.y);
+  // A non-finite first position would make theta NaN for good: start from the path point nearest
+  // to the origin instead (as AFTC does) and raise the fault flag; the first finite update takes
+  // over.
+  fault_ = !(std::isfinite(m.x) && std::isfinite(m.y));
+  theta_ = fault_ ? initial_theta(ctx_.path, 0.0, 0.0) : initial_theta(ctx_.path, m.x, m.y);
+  if (!std::isfinite(theta_)) theta_ = 0.0;
   int_psi_ = 0.0;
   int_u_ = 0.0;
-  fault_ = false;
 }
 
 Wrench LosPidController::update(const Measurement& m) {
@@ -41,12 +45,24 @@ Wrench LosPidController::update(const Measurement& m) {
 
   // Anti-windup by conditional integration: integrate only while the command is inside the
   // limits, or when the error drives it back inside.
+  double int_psi = int_psi_, int_u = int_u_;
   const bool r_high = cmd.tau_r >= lim.tau_r_max, r_low = cmd.tau_r <= lim.tau_r_min;
-  if (!(r_high && e_psi < 0.0) && !(r_low && e_psi > 0.0)) int_psi_ += h * e_psi;
+  if (!(r_high && e_psi < 0.0) && !(r_low && e_psi > 0.0)) int_psi += h * e_psi;
   const bool u_high = cmd.tau_u >= lim.tau_u_max, u_low = cmd.tau_u <= lim.tau_u_min;
-  if (!(u_high && e_u < 0.0) && !(u_low && e_u > 0.0)) int_u_ += h * e_u;
+  if (!(u_high && e_u < 0.0) && !(u_low && e_u > 0.0)) int_u += h * e_u;
+  const double theta = theta_ + h * path_variable_rate(f, U, m.psi, params_.k_s);  // eq. (19)
 
-  theta_ += h * path_variable_rate(f, U, m.psi, params_.k_s);  // eq. (19), forward Euler
+  // Guard: an absurd finite measurement (or non-finite path geometry) can overflow the law; then
+  // keep the states, raise the fault flag and return the safe command, as AFTC and ANNC do.
+  if (!(std::isfinite(cmd.tau_u) && std::isfinite(cmd.tau_r) && std::isfinite(int_psi) &&
+        std::isfinite(int_u) && std::isfinite(theta) && std::isfinite(f.x_e) &&
+        std::isfinite(f.y_e) && std::isfinite(psi_d))) {
+    fault_ = true;
+    return safe_command();
+  }
+  int_psi_ = int_psi;
+  int_u_ = int_u;
+  theta_ = theta;
   guidance_ = {theta_, f.x_e, f.y_e, psi_d};
   signals()[0] = int_psi_;
   signals()[1] = int_u_;

@@ -1,5 +1,7 @@
 #include "coxswain/experiment/output.hpp"
 
+#include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -12,6 +14,51 @@ namespace fs = std::filesystem;
 
 namespace {
 std::string errno_text() { return std::strerror(errno); }
+
+/// fsync of the directory holding `path`, so that a rename survives a power loss too (a kill
+/// needs no more than the rename itself). Best effort: some file systems refuse it.
+void sync_parent_dir(const std::string& path) {
+  std::string dir = fs::path(path).parent_path().string();
+  if (dir.empty()) dir = ".";
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd < 0) return;
+  (void)::fsync(fd);
+  ::close(fd);
+}
+
+/// The pid in a name "<output>.tmp-<pid>" (AtomicFile) or ".coxswain-probe-<pid>"
+/// (prepare_output_dir) of one of our outputs, or 0.
+long temp_file_pid(const std::string& name) {
+  std::string digits;
+  if (name.rfind(".coxswain-probe-", 0) == 0) {
+    digits = name.substr(std::strlen(".coxswain-probe-"));
+  } else {
+    const auto at = name.rfind(".tmp-");
+    if (at == std::string::npos) return 0;
+    const std::string base = name.substr(0, at);
+    const bool ours = base.ends_with(".csv") || base.ends_with(".json") || base.ends_with(".md");
+    if (!ours) return 0;
+    digits = name.substr(at + 5);
+  }
+  if (digits.empty() || digits.size() > 9) return 0;
+  for (char c : digits)
+    if (c < '0' || c > '9') return 0;
+  return std::stol(digits);
+}
+
+/// Removes temporary files that a killed run (SIGKILL, power loss) left behind in `dir`: those
+/// whose writing process no longer exists. A live writer's files are left alone.
+void remove_stale_temp_files(const std::string& dir) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const long pid = temp_file_pid(name);
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive (or unknown)
+    std::error_code rm;
+    if (it->is_regular_file(rm)) fs::remove(it->path(), rm);
+  }
+}
 }  // namespace
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
@@ -31,15 +78,20 @@ void AtomicFile::write(const char* data, std::size_t n) {
     throw OutputError("cannot write " + path_ + ": " + errno_text());
 }
 
-void AtomicFile::commit() {
+void AtomicFile::flush() {
   if (std::fflush(f_) != 0 || ::fsync(::fileno(f_)) != 0)
     throw OutputError("cannot write " + path_ + ": " + errno_text());
+}
+
+void AtomicFile::commit() {
+  flush();
   const int rc = std::fclose(f_);
   f_ = nullptr;
   if (rc != 0) throw OutputError("cannot write " + path_ + ": " + errno_text());
   if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
     throw OutputError("cannot move " + tmp_ + " to " + path_ + ": " + errno_text());
   committed_ = true;
+  sync_parent_dir(path_);
 }
 
 void write_file_atomic(const std::string& path, const std::string& text) {
@@ -90,6 +142,7 @@ void prepare_output_dir(const std::string& dir, const std::vector<std::string>& 
         throw OutputError("output directory " + dir + " already holds " + o +
                           " from an earlier run; pass --force to overwrite");
   }
+  remove_stale_temp_files(dir);
   // Probe writability now, so that a read-only directory fails before any simulation runs.
   const std::string probe = (fs::path(dir) / (".coxswain-probe-" + std::to_string(::getpid()))).string();
   std::FILE* f = std::fopen(probe.c_str(), "wb");

@@ -1,6 +1,7 @@
 #include "coxswain/experiment/run.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -52,15 +53,103 @@ std::vector<std::pair<std::string, double>> metric_list(const Metrics& m) {
           {"tv_tau_r", m.tv_tau_r}};
 }
 
+namespace {
+
+std::string format_number(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", x);
+  return b;
+}
+
+/// "<what> = <value> needs h < <limit>; h = <h> s is more than half of that": the step-size
+/// warning for a component whose forward-Euler step is stable only below `limit_h`.
+std::string half_limit_warning(const std::string& what, double h, const std::string& limit) {
+  return "control_period " + format_number(h) + " s is more than half of forward Euler's " +
+         "stability limit for " + what + " (" + limit +
+         "): its discrete response rings, and it is unstable from twice this h; reduce "
+         "control_period or the gain";
+}
+
+}  // namespace
+
+std::vector<std::string> step_size_warnings(const Scenario& s, const std::string& controller_type) {
+  std::vector<std::string> w;
+  const std::string type = controller_type.empty() ? s.controller.type : controller_type;
+  const double h = s.loop.control_period, h2 = 2.0 * h;
+  // Each check asks whether the component would still be stable at 2 h: if not, h is beyond half
+  // of its forward-Euler limit. Where the controller already refuses h beyond half of the limit
+  // (FCDO: h k < 1 against Euler's 2; ANNC filters: h <= T against 2 T) no warning is needed.
+  auto path_gain = [&](const std::string& prefix, double k_s) {
+    if (k_s * h2 >= 2.0)
+      w.push_back(half_limit_warning(
+          prefix + "k_s = " + format_number(k_s) + " 1/s (the path-variable law, eq. (19))", h,
+          "k_s * h < 2; here " + format_number(k_s * h)));
+  };
+  if (type == "aftc") {
+    const AftcParams& p = s.controller.aftc;
+    if (p.differentiator == "td") {
+      if (TrackingDifferentiator3::euler_stable(p.td3, h) &&
+          !TrackingDifferentiator3::euler_stable(p.td3, h2))
+        w.push_back(half_limit_warning(
+            "controller.aftc.iota1 = " + format_number(p.td3.iota) + " rad/s (the TD of eq. (47))",
+            h, "repeated pole: iota1 * h < 2; here " + format_number(p.td3.iota * h)));
+      if (TrackingDifferentiator2::euler_stable(p.td2, h) &&
+          !TrackingDifferentiator2::euler_stable(p.td2, h2))
+        w.push_back(half_limit_warning(
+            "controller.aftc.iota2 = " + format_number(p.td2.iota) + " rad/s (the TD of eq. (48))",
+            h, "repeated pole: iota2 * h < 2; here " + format_number(p.td2.iota * h)));
+    }
+    const auto aux = [&](const char* axis, double k1, double k0, double eps) {
+      const AuxiliaryParams a{k1, p.finite_time_aux ? k0 : 0.0, eps};
+      if (FiniteTimeAuxiliary::euler_stable(a, h) && !FiniteTimeAuxiliary::euler_stable(a, h2))
+        w.push_back(half_limit_warning(
+            std::string("the auxiliary system zeta_") + axis, h,
+            std::string("h (k_zeta_") + axis + "1 + 1.5 k_zeta_" + axis + "0 / sqrt(eps_" + axis +
+                ")) < 2; here " + format_number(h * (a.k1 + 1.5 * a.k0 / std::sqrt(a.eps)))));
+    };
+    aux("r", p.k_zeta_r1, p.k_zeta_r0, p.eps_r);
+    aux("u", p.k_zeta_u1, p.k_zeta_u0, p.eps_u);
+    if (p.k_beta * h2 >= 2.0)
+      w.push_back(half_limit_warning("controller.aftc.k_beta = " + format_number(p.k_beta) +
+                                         " 1/s (the sideslip law, eq. (18))",
+                                     h, "k_beta * h < 2; here " + format_number(p.k_beta * h)));
+    path_gain("controller.aftc.", p.k_s);
+  } else if (type == "annc") {
+    const AnncParams& p = s.controller.annc;
+    if (p.adaptive_sideslip && p.k_beta * p.sigma_beta * h2 >= 2.0)
+      w.push_back(half_limit_warning(
+          "controller.annc.k_beta * sigma_beta = " + format_number(p.k_beta * p.sigma_beta) +
+              " 1/s (the sideslip law)",
+          h, "k_beta sigma_beta h < 2; here " + format_number(p.k_beta * p.sigma_beta * h)));
+    path_gain("controller.annc.", p.k_s);
+  }
+  if (type == "los-pid") path_gain("controller.los_pid.", s.controller.los_pid.k_s);
+  return w;
+}
+
 RunArtifacts run_scenario(const Scenario& s, const std::string& controller_type,
                           const std::string& out_dir) {
   RunArtifacts run;
   std::unique_ptr<Controller> controller = make_controller(s, controller_type);
   run.controller = controller->type();
+  run.warnings = step_size_warnings(s, run.controller);
   std::unique_ptr<RunMonitor> monitor = s.output.lyapunov ? make_monitor(*controller) : nullptr;
   const auto columns = record_columns(*controller, monitor.get());
   const bool stream = s.output.stream && !out_dir.empty();
   const std::string csv_path = (fs::path(out_dir) / "timeseries.csv").string();
+  if (!stream) {
+    // The in-memory record is allocated up front for the whole run: refuse one that cannot be
+    // meant (duration 1e9 s at h = 0.01 would ask for terabytes) with a message, not bad_alloc.
+    const double bytes = static_cast<double>(record_capacity(s.loop)) *
+                         static_cast<double>(columns.size()) * sizeof(double);
+    if (bytes > kMaxInMemoryRecordBytes)
+      throw ScenarioError(
+          {{s.file, 0, 0, "output.record_every",
+            "the in-memory record of this run would take " + format_number(bytes / 1e9) +
+                " GB (at most " + format_number(kMaxInMemoryRecordBytes / 1e9) +
+                " GB): record fewer periods (a larger output.record_every) or stream the record "
+                "to disk (output.stream: true with --out)"}});
+  }
   std::unique_ptr<AtomicFile> csv_file;
   std::unique_ptr<CsvSink> sink;
   if (stream) {
@@ -71,12 +160,24 @@ RunArtifacts run_scenario(const Scenario& s, const std::string& controller_type,
       columns, stream ? s.output.stream_chunk_rows : record_capacity(s.loop), sink.get());
   run.result = simulate(s.loop, s.truth, s.initial, *controller, run.recorder.get(), monitor.get());
   if (!out_dir.empty()) {
-    if (stream) {
-      csv_file->commit();
-    } else {
-      write_csv(csv_path, *run.recorder);
+    if (!stream) {
+      csv_file = std::make_unique<AtomicFile>(csv_path);
+      CsvSink whole(*csv_file, run.recorder->column_names());
+      whole.write_rows(run.recorder->data(), run.recorder->columns());
     }
-    write_file_atomic((fs::path(out_dir) / "summary.json").string(), summary_json(s, run) + "\n");
+    // summary.json marks a complete run: both files are written and flushed to disk under their
+    // temporary names before anything is renamed (a full disk fails here, leaving the earlier
+    // results as they were); an earlier summary.json is removed just before the new CSV replaces
+    // the old, and the new one renamed in last. So a summary.json, when present, always describes
+    // the timeseries.csv beside it (a kill between the two renames leaves a CSV without summary).
+    AtomicFile summary((fs::path(out_dir) / "summary.json").string());
+    summary.write(summary_json(s, run) + "\n");
+    csv_file->flush();
+    summary.flush();
+    std::error_code ec;
+    fs::remove(summary.path(), ec);
+    csv_file->commit();
+    summary.commit();
   }
   return run;
 }
@@ -125,7 +226,9 @@ std::string summary_json(const Scenario& s, const RunArtifacts& run) {
   }
   j["recorded_rows"] = run.recorder ? run.recorder->total_rows() : 0;
   j["warnings"] = run.warnings;
-  return j.dump(2);
+  // Names and paths come from the user and need not be UTF-8 (a Latin-1 scenario name, a file
+  // name with any bytes): replace invalid bytes by U+FFFD instead of throwing after the run.
+  return j.dump(2, ' ', false, ordered_json::error_handler_t::replace);
 }
 
 CompareResult compare_controllers(const Scenario& s, const std::vector<std::string>& types,
@@ -167,7 +270,7 @@ CompareResult compare_controllers(const Scenario& s, const std::vector<std::stri
     j["results"][r.controller] = {{"status", r.result.status == RunStatus::ok ? "ok" : "diverged"},
                                   {"metrics", metrics_json(r.result.metrics)}};
   }
-  out.json = j.dump(2);
+  out.json = j.dump(2, ' ', false, ordered_json::error_handler_t::replace);
   if (!out_dir.empty()) {
     write_file_atomic((fs::path(out_dir) / "compare.json").string(), out.json + "\n");
     write_file_atomic((fs::path(out_dir) / "compare.md").string(), out.markdown);

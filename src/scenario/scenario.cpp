@@ -3,7 +3,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -52,8 +54,8 @@ std::string apply_override(YAML::Node root, const std::string& assignment, std::
     const bool last = i + 1 == parts.size();
     if (node.IsSequence()) {
       // At most 9 digits: std::stoul would throw std::out_of_range on 20 of them.
-      const bool digits = !p.empty() && p.size() <= 9 &&
-                          std::all_of(p.begin(), p.end(), [](unsigned char c) { return std::isdigit(c); });
+      const auto is_digit = [](unsigned char c) { return std::isdigit(c) != 0; };
+      const bool digits = !p.empty() && p.size() <= 9 && std::all_of(p.begin(), p.end(), is_digit);
       if (!digits || std::stoul(p) >= node.size())
         return "--set " + key + ": '" + p + "' is not an index of the list (size " +
                std::to_string(node.size()) + ")";
@@ -66,7 +68,10 @@ std::string apply_override(YAML::Node root, const std::string& assignment, std::
       node.reset(child);  // rebind (operator= would overwrite the node's content)
       continue;
     }
-    if (node.IsScalar()) return "--set " + key + ": '" + parts[i - 1] + "' holds a value, not keys";
+    if (node.IsScalar()) {
+      if (i == 0) return "--set " + key + ": the scenario is a single value, not a map of keys";
+      return "--set " + key + ": '" + parts[i - 1] + "' holds a value, not keys";
+    }
     if (last) {
       node[p] = value;
       return "";
@@ -362,10 +367,13 @@ Scenario read_root(const YAML::Node& root, ReadContext& ctx) {
   // The number of periods must fit the loop's integer counter (lround of 1e300 is not a number
   // of periods: the loop would never end); 1e12 periods is weeks of computing.
   if (s.loop.duration > 0 && s.loop.control_period > 0 &&
-      !(s.loop.duration / s.loop.control_period <= kMaxPeriods))
+      !(s.loop.duration / s.loop.control_period <= kMaxPeriods)) {
+    char n[32];
+    std::snprintf(n, sizeof n, "%.3g", s.loop.duration / s.loop.control_period);
     ctx.error(root["duration"], "duration",
-              "duration / control_period = " + detail::format_number(s.loop.duration / s.loop.control_period) +
+              std::string("duration / control_period = ") + n +
                   " control periods; at most 1e12 are supported");
+  }
   if (s.name.empty()) s.name = std::filesystem::path(ctx.file).stem().string();
   s.loop.metrics.tail_start = 0.8 * s.loop.duration;
   return s;

@@ -26,6 +26,9 @@ class AtomicFile {
   AtomicFile& operator=(const AtomicFile&) = delete;
   void write(const char* data, std::size_t n);  // throws OutputError (e.g. disk full)
   void write(const std::string& s) { write(s.data(), s.size()); }
+  /// Flushes and fsyncs the data written so far: a full disk shows here, before anything is
+  /// renamed. Throws OutputError.
+  void flush();
   void commit();                                // flush, fsync, rename; throws OutputError
   const std::string& path() const { return path_; }
 
@@ -54,7 +57,8 @@ class CsvSink final : public RowSink {
 void write_csv(const std::string& path, const Recorder& recorder);
 
 /// Creates `dir` for results. Refuses (OutputError) when it already holds any of `outputs`
-/// unless `force`; an unwritable location is an OutputError too.
+/// unless `force`; an unwritable location is an OutputError too. Removes the temporary files
+/// ("<name>.tmp-<pid>") that a killed earlier run left there, when process <pid> is gone.
 void prepare_output_dir(const std::string& dir, const std::vector<std::string>& outputs, bool force);
 
 }  // namespace coxswain

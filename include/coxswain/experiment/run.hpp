@@ -17,9 +17,21 @@ struct RunArtifacts {
 };
 
 /// Runs `s` under `controller_type` (the scenario's own if empty). With `out_dir` not empty,
-/// writes out_dir/timeseries.csv and out_dir/summary.json (atomically; the directory must exist).
+/// writes out_dir/timeseries.csv and out_dir/summary.json (atomically; the directory must exist;
+/// summary.json last, so that when present it describes the CSV beside it). Fills `warnings`
+/// with step_size_warnings(). Throws ScenarioError when the in-memory record would exceed
+/// kMaxInMemoryRecordBytes, OutputError when a file cannot be written.
 RunArtifacts run_scenario(const Scenario& s, const std::string& controller_type = "",
                           const std::string& out_dir = "");
+
+/// Warnings before a run: a control period h beyond half of forward Euler's stability limit of a
+/// component the controller integrates (TD bandwidths iota1, iota2, the auxiliary systems, the
+/// sideslip and path-variable gains). Errors, not warnings, where the controller refuses h.
+std::vector<std::string> step_size_warnings(const Scenario& s,
+                                            const std::string& controller_type = "");
+
+/// Largest in-memory record run_scenario() allocates (bytes); beyond it, ScenarioError.
+inline constexpr double kMaxInMemoryRecordBytes = 4.0 * 1024 * 1024 * 1024;
 
 /// summary.json of a run.
 std::string summary_json(const Scenario& s, const RunArtifacts& run);

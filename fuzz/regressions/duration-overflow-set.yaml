@@ -1,0 +1,2 @@
+#!set duration=1e300
+#!set output.stream=true

@@ -1,0 +1,2 @@
+name: "cµrve"
+duration: 0.5

@@ -1,0 +1,2 @@
+#!set duratistraighton=5e300#
+1e300ÿÿÿut˜stream=t)rueë

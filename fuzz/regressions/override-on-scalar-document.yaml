@@ -1,0 +1,2 @@
+1e300
+#!set duration=5

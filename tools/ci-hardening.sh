@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# Hardening for CI (docs/reliability.md): run from anywhere, as any user.
+#   1. the whole ctest suite under AddressSanitizer + UndefinedBehaviorSanitizer (gcc, build-asan/)
+#   2. the multithreaded code (campaigns) under ThreadSanitizer (gcc, build-tsan/)
+#   3. the libFuzzer target fuzz_scenario (clang-14, build-fuzz/), seeded with the shipped
+#      scenarios, for FUZZ_SECONDS (default 120)
+#   4. the env-gated long tests (COXSWAIN_LONG_TESTS=1: 100,000 s on the circle) in a Release build
+# Any test failure, sanitizer report, fuzzer crash, hang or leak fails the script. Every step is
+# timed; the whole takes about 11 minutes on 2 cores from a cold start (docs/reliability.md).
+# Environment: JOBS (default nproc), FUZZ_SECONDS, BUILD_ROOT (default the repository root),
+# SKIP_ASAN=1 / SKIP_TSAN=1 / SKIP_FUZZ=1 / SKIP_LONG=1 to leave a step out.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+jobs=${JOBS:-$(nproc)}
+fuzz_seconds=${FUZZ_SECONDS:-120}
+build_root=${BUILD_ROOT:-$root}
+asan_dir=$build_root/build-asan
+tsan_dir=$build_root/build-tsan
+fuzz_dir=$build_root/build-fuzz
+rel_dir=$build_root/build
+t_start=$(date +%s)
+
+step() { printf '\n=== %s (%ds elapsed)\n' "$1" $(( $(date +%s) - t_start )); }
+
+# Sanitizer runtime options: stop at the first report, with a stack trace; leaks are errors.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+
+if [ "${SKIP_ASAN:-0}" != 1 ]; then
+  step "ASan+UBSan build (gcc) in $asan_dir"
+  # -O1 -g1: sanitizer reports with line numbers at a usable speed; assertions stay on.
+  cmake -S . -B "$asan_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+        -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+        -DCOXSWAIN_SANITIZE=address,undefined -DCOXSWAIN_BUILD_BENCH=OFF >/dev/null
+  cmake --build "$asan_dir" -j"$jobs"
+  step "ctest under ASan+UBSan"
+  ctest --test-dir "$asan_dir" --output-on-failure -j"$jobs" --timeout 900
+fi
+
+if [ "${SKIP_TSAN:-0}" != 1 ]; then
+  step "TSan build (gcc) in $tsan_dir and the multithreaded tests (campaigns)"
+  cmake -S . -B "$tsan_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+        -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+        -DCOXSWAIN_SANITIZE=thread -DCOXSWAIN_BUILD_BENCH=OFF >/dev/null
+  cmake --build "$tsan_dir" -j"$jobs" --target coxswain_tests coxswain_cli
+  TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1} \
+      "$tsan_dir/tests/coxswain_tests" --gtest_filter='Campaign*'
+fi
+
+if [ "${SKIP_FUZZ:-0}" != 1 ]; then
+  step "libFuzzer build (clang++-14) in $fuzz_dir"
+  cmake -S . -B "$fuzz_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+        -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+        -DCOXSWAIN_SANITIZE=address,undefined -DCOXSWAIN_BUILD_FUZZ=ON \
+        -DCOXSWAIN_BUILD_TESTS=OFF -DCOXSWAIN_BUILD_BENCH=OFF -DCOXSWAIN_BUILD_CLI=OFF >/dev/null
+  cmake --build "$fuzz_dir" -j"$jobs" --target fuzz_scenario
+  step "fuzzing the scenario loader for ${fuzz_seconds}s"
+  corpus=$fuzz_dir/corpus
+  findings=$fuzz_dir/findings
+  mkdir -p "$corpus" "$findings"
+  # Seeds: the shipped scenarios; fuzz/regressions/ holds the inputs of earlier findings (read,
+  # never written). The corpus in $corpus grows across runs.
+  cp scenarios/paper/*.yaml "$corpus/"
+  # Any crash, sanitizer report, leak, timeout (-timeout s per input) or out-of-memory is written
+  # to $findings/ and makes the fuzzer exit non-zero.
+  "$fuzz_dir/fuzz/fuzz_scenario" -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 \
+      -max_len=16384 -dict=fuzz/scenario.dict -artifact_prefix="$findings/" \
+      -print_final_stats=1 "$corpus" fuzz/regressions
+fi
+
+if [ "${SKIP_LONG:-0}" != 1 ]; then
+  step "Release build in $rel_dir and the long tests"
+  cmake -S . -B "$rel_dir" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$rel_dir" -j"$jobs" --target coxswain_tests coxswain_cli
+  COXSWAIN_LONG_TESTS=1 "$rel_dir/tests/coxswain_tests" --gtest_filter='ReliabilityLongRun.*'
+fi
+
+step "hardening passed"
