@@ -1,12 +1,12 @@
 // coxswain: the command-line tool. Thin: parses arguments, calls the library, maps outcomes to
 // exit codes (0 ok, 2 invalid input or usage, 3 simulation diverged, 4 output error).
-#include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -35,8 +35,10 @@ void print_summary(const Scenario& s, const RunArtifacts& run) {
     std::printf(" at t = %.3f s (%s)", run.result.t_end, run.result.reason.c_str());
   std::printf("\n");
   for (const auto& [name, v] : metric_list(run.result.metrics)) {
-    if (std::isnan(v)) std::printf("  %-26s never\n", name.c_str());
-    else std::printf("  %-26s %.6g\n", name.c_str(), v);
+    if (std::isnan(v))
+      std::printf("  %-26s never\n", name.c_str());
+    else
+      std::printf("  %-26s %.6g\n", name.c_str(), v);
   }
   if (run.result.monitor)
     std::printf("  %-26s %.6g -> %.6g (max %.6g)\n", "lyapunov_V", run.result.monitor->initial,
@@ -82,7 +84,8 @@ int run_plot(const std::string& dir) {
   }
   // Debian's interpreter sees python3-matplotlib; the first python3 on PATH may not.
   const char* py = std::getenv("COXSWAIN_PYTHON");
-  const std::string python = py ? py : (fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
+  const std::string python =
+      py ? py : (fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
   std::string cmd = "'" + python + "' '" + script + "' '" + dir + "'";
   const int rc = std::system(cmd.c_str());
   if (rc == -1) return kOutputError;
@@ -237,13 +240,15 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("coxswain ") + COXSWAIN_VERSION_STRING);
   app.require_subcommand(1);
 
-  std::string scenario_arg = "paper/straight-weak", out_dir, controller, controllers = "aftc,annc,los-pid";
+  std::string scenario_arg = "paper/straight-weak", out_dir, controller,
+              controllers = "aftc,annc,los-pid";
   std::vector<std::string> sets;
   bool force = false, no_figures = false;
   double duration = 0.0;
 
   auto* run = app.add_subcommand("run", "run one scenario and print its metrics");
-  run->add_option("scenario", scenario_arg, "scenario file or shipped name (default paper/straight-weak)");
+  run->add_option("scenario", scenario_arg,
+                  "scenario file or shipped name (default paper/straight-weak)");
   run->add_option("--out", out_dir, "write timeseries.csv and summary.json into DIR");
   run->add_option("--controller", controller, "override the scenario's controller type")
       ->check(CLI::IsMember(controller_types()));
@@ -256,12 +261,14 @@ int main(int argc, char** argv) {
 
   auto* compare = app.add_subcommand("compare", "run one scenario under several controllers");
   compare->add_option("scenario", scenario_arg, "scenario file or shipped name")->required();
-  compare->add_option("--controllers", controllers, "comma-separated list (default aftc,annc,los-pid)");
+  compare->add_option("--controllers", controllers,
+                      "comma-separated list (default aftc,annc,los-pid)");
   compare->add_option("--out", out_dir, "write compare.json, compare.md and DIR/<controller>/");
   compare->add_option("--set", sets, "override a scalar: dotted.key=value (repeatable)");
   compare->add_flag("--force", force, "overwrite earlier results in --out");
 
-  auto* reproduce = app.add_subcommand("reproduce", "the paper's four cases, Tables 1-4 and Figures 4-7");
+  auto* reproduce =
+      app.add_subcommand("reproduce", "the paper's four cases, Tables 1-4 and Figures 4-7");
   out_dir = "";
   reproduce->add_option("--out", out_dir, "output directory (default out/reproduce)");
   reproduce->add_flag("--no-figures", no_figures, "skip the PNG figures");
@@ -269,15 +276,18 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   reproduce->add_flag("--force", force, "overwrite earlier results in --out");
 
-  auto* plot = app.add_subcommand("plot", "render the figure panels of a run/compare/reproduce directory");
+  auto* plot =
+      app.add_subcommand("plot", "render the figure panels of a run/compare/reproduce directory");
   std::string plot_dir;
   plot->add_option("dir", plot_dir, "output directory of run, compare or reproduce")->required();
 
   auto* list = app.add_subcommand("list", "list the shipped scenarios");
 
-  auto* keys = app.add_subcommand("keys", "print a controller's parameters (key, default, unit, range)");
+  auto* keys =
+      app.add_subcommand("keys", "print a controller's parameters (key, default, unit, range)");
   std::string keys_type = "aftc";
-  keys->add_option("controller", keys_type, "aftc, annc or los-pid")->check(CLI::IsMember(controller_types()));
+  keys->add_option("controller", keys_type, "aftc, annc or los-pid")
+      ->check(CLI::IsMember(controller_types()));
 
   CampaignArgs ca;
   auto* campaign = app.add_subcommand(
@@ -337,10 +347,13 @@ int main(int argc, char** argv) {
     if (*compare) {
       const Scenario s = load_scenario(scenario_arg, sets);
       const auto types = split_list(controllers);
-      if (types.empty()) throw ScenarioError({{"--controllers", 0, 0, "", "expected at least one controller"}});
+      if (types.empty())
+        throw ScenarioError({{"--controllers", 0, 0, "", "expected at least one controller"}});
       for (const auto& t : types)
-        if (std::find(controller_types().begin(), controller_types().end(), t) == controller_types().end())
-          throw ScenarioError({{"--controllers", 0, 0, "", "unknown controller '" + t + "' (aftc, annc, los-pid)"}});
+        if (std::find(controller_types().begin(), controller_types().end(), t) ==
+            controller_types().end())
+          throw ScenarioError({{"--controllers", 0, 0, "",
+                                "unknown controller '" + t + "' (aftc, annc, los-pid)"}});
       for (const auto& t : types) print_warnings(s, t, t + ": ");
       if (!out_dir.empty()) prepare_output_dir(out_dir, {"compare.json", "compare.md"}, force);
       const CompareResult c = compare_controllers(s, types, out_dir);
@@ -356,7 +369,8 @@ int main(int argc, char** argv) {
       prepare_output_dir(opt.out_dir, {"tables.json", "tables.md"}, force);
       const ReproduceResult r = reproduce_paper(opt);
       std::printf("%s", r.markdown.c_str());
-      std::printf("\nwritten: %s/tables.md, %s/tables.json\n", opt.out_dir.c_str(), opt.out_dir.c_str());
+      std::printf("\nwritten: %s/tables.md, %s/tables.json\n", opt.out_dir.c_str(),
+                  opt.out_dir.c_str());
       int code = r.all_ok ? kOk : kDiverged;
       if (!no_figures) {
         const int rc = run_plot(opt.out_dir);

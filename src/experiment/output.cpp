@@ -13,13 +13,15 @@ namespace coxswain {
 namespace fs = std::filesystem;
 
 namespace {
-std::string errno_text() { return std::strerror(errno); }
+std::string errno_text() {
+  return std::strerror(errno);
+}
 
 /// fsync of the directory holding `path`, so that a rename survives a power loss too (a kill
 /// needs no more than the rename itself). Best effort: some file systems refuse it.
 void sync_parent_dir(const std::string& path) {
-  std::string dir = fs::path(path).parent_path().string();
-  if (dir.empty()) dir = ".";
+  fs::path dir = fs::path(path).parent_path();
+  if (dir.empty()) dir = fs::path(".");  // (a path, not a string: avoids GCC 12's false -Wrestrict)
   const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
   if (fd < 0) return;
   (void)::fsync(fd);
@@ -135,7 +137,8 @@ void prepare_output_dir(const std::string& dir, const std::vector<std::string>& 
                         bool force) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw OutputError("cannot create output directory " + dir + ": " + ec.message());
+  if (ec || !fs::is_directory(dir))
+    throw OutputError("cannot create output directory " + dir + ": " + ec.message());
   if (!force) {
     for (const auto& o : outputs)
       if (fs::exists(fs::path(dir) / o, ec))
@@ -144,7 +147,8 @@ void prepare_output_dir(const std::string& dir, const std::vector<std::string>& 
   }
   remove_stale_temp_files(dir);
   // Probe writability now, so that a read-only directory fails before any simulation runs.
-  const std::string probe = (fs::path(dir) / (".coxswain-probe-" + std::to_string(::getpid()))).string();
+  const std::string probe =
+      (fs::path(dir) / (".coxswain-probe-" + std::to_string(::getpid()))).string();
   std::FILE* f = std::fopen(probe.c_str(), "wb");
   if (!f) throw OutputError("cannot write in output directory " + dir + ": " + errno_text());
   std::fclose(f);

@@ -248,7 +248,8 @@ CompareResult compare_controllers(const Scenario& s, const std::vector<std::stri
   md << "\n|---|";
   for (std::size_t i = 0; i < out.runs.size(); ++i) md << "---:|";
   md << "\n| status |";
-  for (const auto& r : out.runs) md << " " << (r.result.status == RunStatus::ok ? "ok" : "diverged") << " |";
+  for (const auto& r : out.runs)
+    md << " " << (r.result.status == RunStatus::ok ? "ok" : "diverged") << " |";
   md << "\n";
   const auto names = metric_list(Metrics{});
   for (std::size_t k = 0; k < names.size(); ++k) {
@@ -256,8 +257,10 @@ CompareResult compare_controllers(const Scenario& s, const std::vector<std::stri
     for (const auto& r : out.runs) {
       const double v = metric_list(r.result.metrics)[k].second;
       md << " ";
-      if (std::isnan(v)) md << "never";
-      else md << std::setprecision(4) << v;
+      if (std::isnan(v))
+        md << "never";
+      else
+        md << std::setprecision(4) << v;
       md << " |";
     }
     md << "\n";

@@ -38,7 +38,8 @@ std::string apply_override(YAML::Node root, const std::string& assignment, std::
   std::vector<std::string> parts;
   std::stringstream ss(key);
   for (std::string part; std::getline(ss, part, '.');) {
-    if (part.empty()) return "--set '" + assignment + "': empty component in key path '" + key + "'";
+    if (part.empty())
+      return "--set '" + assignment + "': empty component in key path '" + key + "'";
     parts.push_back(part);
   }
   YAML::Node value;
@@ -127,7 +128,8 @@ void read_vessel(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
     } else {
       std::string list;
       for (const auto& x : names) list += (list.empty() ? "" : ", ") + x;
-      std::string msg = "found " + detail::describe_node(preset) + ", expected a vessel preset (" + list + ")";
+      std::string msg =
+          "found " + detail::describe_node(preset) + ", expected a vessel preset (" + list + ")";
       const std::string near = closest_match(name, names);
       if (!near.empty()) msg += " (did you mean '" + near + "'?)";
       ctx.error(preset, "vessel.preset", msg);
@@ -188,14 +190,15 @@ void read_path(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
   r.choice("type", type, {"straight", "sine", "circle", "waypoints"}, "path type");
   if (type == "straight") {
     StraightLine p = std::holds_alternative<StraightLine>(s.path) ? std::get<StraightLine>(s.path)
-                                                                   : StraightLine{};
+                                                                  : StraightLine{};
     r.number("x0", p.x0, Range::any(), "m", "a point of the line, north");
     r.number("y0", p.y0, Range::any(), "m", "a point of the line, east");
     r.degrees("heading_deg", p.heading, Range::any(), "course of the line from north");
     s.path = p;
   } else if (type == "sine") {
     SineCurve p;
-    r.number("amplitude", p.amplitude, Range::any(), "m", "A of p = [A sin(theta/lambda) + theta, theta]");
+    r.number("amplitude", p.amplitude, Range::any(), "m",
+             "A of p = [A sin(theta/lambda) + theta, theta]");
     r.number("wavelength", p.wavelength, Range::positive(), "m", "lambda");
     r.number("x0", p.x0, Range::any(), "m", "offset north");
     r.number("y0", p.y0, Range::any(), "m", "offset east");
@@ -205,7 +208,8 @@ void read_path(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
     r.number("cx", p.cx, Range::any(), "m", "centre north");
     r.number("cy", p.cy, Range::any(), "m", "centre east");
     r.number("radius", p.radius, Range::positive(), "m", "radius");
-    r.degrees("start_angle_deg", p.start_angle, Range::any(), "bearing of the start from the centre");
+    r.degrees("start_angle_deg", p.start_angle, Range::any(),
+              "bearing of the start from the centre");
     std::string dir = p.clockwise ? "clockwise" : "counterclockwise";
     r.choice("direction", dir, {"clockwise", "counterclockwise"}, "direction of travel");
     p.clockwise = dir == "clockwise";
@@ -255,8 +259,9 @@ void read_signal(const YAML::Node& n, const std::string& path, DisturbanceSignal
   const YAML::Node terms = r.node("terms");
   if (terms.IsDefined() && !terms.IsNull()) {
     if (!terms.IsSequence()) {
-      ctx.error(terms, path + ".terms", "found " + detail::describe_node(terms) +
-                                            ", expected a list of {amplitude, omega, phase}");
+      ctx.error(terms, path + ".terms",
+                "found " + detail::describe_node(terms) +
+                    ", expected a list of {amplitude, omega, phase}");
     } else {
       for (std::size_t i = 0; i < terms.size(); ++i) {
         const std::string kp = path + ".terms." + std::to_string(i);
@@ -406,8 +411,10 @@ Scenario load_scenario_text(const std::string& yaml, const std::string& source,
     } catch (const YAML::Exception& e) {
       err = "--set '" + o + "': " + e.what();
     }
-    if (!err.empty()) ctx.issues.push_back({source, 0, 0, key, err});
-    else ctx.overridden.insert(key);
+    if (!err.empty())
+      ctx.issues.push_back({source, 0, 0, key, err});
+    else
+      ctx.overridden.insert(key);
   }
   Scenario s;
   try {
@@ -465,8 +472,8 @@ std::unique_ptr<Controller> make_controller(const Scenario& s, const std::string
   const std::string type = type_override.empty() ? s.controller.type : type_override;
   ControllerContext ctx;
   ctx.path = s.path;
-  ctx.nominal = s.truth.params;   // the nominal model: the deviation stays on the truth side
-  ctx.limits = s.truth.limits;    // the vessel's own actuator limits
+  ctx.nominal = s.truth.params;  // the nominal model: the deviation stays on the truth side
+  ctx.limits = s.truth.limits;   // the vessel's own actuator limits
   ctx.control_period = s.loop.control_period;
   ctx.u_d = s.controller.u_d;
   if (type == "aftc") return std::make_unique<AftcController>(ctx, s.controller.aftc);

@@ -7,13 +7,16 @@
 
 namespace coxswain {
 
-long LoopConfig::periods() const { return std::lround(duration / control_period); }
+long LoopConfig::periods() const {
+  return std::lround(duration / control_period);
+}
 
 const std::vector<std::string>& base_columns() {
   static const std::vector<std::string> cols = {
-      "t",     "x",         "y",         "psi",   "u",     "v",   "r",   "x_e",
-      "y_e",   "psi_d",     "theta",     "tau_u_cmd", "tau_r_cmd", "tau_u", "tau_r", "d_u",
-      "d_v",   "d_r",       "beta",      "fault", "x_p", "y_p", "d_u_total", "d_v_total", "d_r_total"};
+      "t",     "x",         "y",         "psi",      "u",         "v",         "r",
+      "x_e",   "y_e",       "psi_d",     "theta",    "tau_u_cmd", "tau_r_cmd", "tau_u",
+      "tau_r", "d_u",       "d_v",       "d_r",      "beta",      "fault",     "x_p",
+      "y_p",   "d_u_total", "d_v_total", "d_r_total"};
   return cols;
 }
 
@@ -100,11 +103,28 @@ bool ClosedLoop::step() {
     const NominalAccel f = nominal_accel(truth_.params, s.u, s.v, s.r);
     const ModelDeviation& dev = truth_.deviation;
     double* row = recorder_->next_row();
-    const double base[] = {t,         s.x,       s.y,           s.psi,         s.u,
-                           s.v,       s.r,       g.x_e,         g.y_e,         g.psi_d,
-                           g.theta,   cmd.tau_u, cmd.tau_r,     applied.tau_u, applied.tau_r,
-                           d.u,       d.v,       d.r,           std::atan2(s.v, s.u),
-                           controller_.fault() ? 1.0 : 0.0,     p.x,           p.y,
+    const double base[] = {t,
+                           s.x,
+                           s.y,
+                           s.psi,
+                           s.u,
+                           s.v,
+                           s.r,
+                           g.x_e,
+                           g.y_e,
+                           g.psi_d,
+                           g.theta,
+                           cmd.tau_u,
+                           cmd.tau_r,
+                           applied.tau_u,
+                           applied.tau_r,
+                           d.u,
+                           d.v,
+                           d.r,
+                           std::atan2(s.v, s.u),
+                           controller_.fault() ? 1.0 : 0.0,
+                           p.x,
+                           p.y,
                            d.u + truth_.params.m11 * dev.k_u * f.f_u,
                            d.v + truth_.params.m22 * dev.k_v * f.f_v,
                            d.r + truth_.params.m33 * dev.k_r * f.f_r};

@@ -29,7 +29,7 @@ class AtomicFile {
   /// Flushes and fsyncs the data written so far: a full disk shows here, before anything is
   /// renamed. Throws OutputError.
   void flush();
-  void commit();                                // flush, fsync, rename; throws OutputError
+  void commit();  // flush, fsync, rename; throws OutputError
   const std::string& path() const { return path_; }
 
  private:
@@ -59,6 +59,7 @@ void write_csv(const std::string& path, const Recorder& recorder);
 /// Creates `dir` for results. Refuses (OutputError) when it already holds any of `outputs`
 /// unless `force`; an unwritable location is an OutputError too. Removes the temporary files
 /// ("<name>.tmp-<pid>") that a killed earlier run left there, when process <pid> is gone.
-void prepare_output_dir(const std::string& dir, const std::vector<std::string>& outputs, bool force);
+void prepare_output_dir(const std::string& dir, const std::vector<std::string>& outputs,
+                        bool force);
 
 }  // namespace coxswain

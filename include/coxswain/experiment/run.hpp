@@ -10,7 +10,7 @@
 namespace coxswain {
 
 struct RunArtifacts {
-  std::string controller;              // type that ran
+  std::string controller;  // type that ran
   RunResult result;
   std::unique_ptr<Recorder> recorder;  // in-memory record (empty when streamed to disk)
   std::vector<std::string> warnings;   // e.g. step size too large for a chosen bandwidth
