@@ -44,7 +44,9 @@ void check_run(const coxswain::Scenario& s, const coxswain::RunArtifacts& run) {
   }
   const RunResult& r = run.result;
   require(r.status == RunStatus::ok || !r.reason.empty());
-  require(std::isfinite(r.t_end) && r.t_end >= 0.0 && r.t_end <= s.loop.duration + 1e-9);
+  // The loop runs round(duration / h) periods: t_end may pass duration by up to h / 2.
+  const double h = s.loop.control_period;
+  require(std::isfinite(r.t_end) && r.t_end >= 0.0 && r.t_end <= s.loop.duration + 0.5 * h + 1e-9);
   const std::string json = summary_json(s, run);
   require(!json.empty() && json.front() == '{');
 }

@@ -23,7 +23,6 @@ namespace {
 using detail::MapReader;
 using detail::ReadContext;
 
-constexpr double kDeg = kPi / 180.0;
 constexpr double kMaxPeriods = 1e12;
 
 // ---------------------------------------------------------------- --set overrides
