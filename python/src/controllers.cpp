@@ -43,6 +43,8 @@ py::dict guidance_dict(const GuidanceOutput& g) {
   d["x_e"] = g.x_e;
   d["y_e"] = g.y_e;
   d["psi_d"] = g.psi_d;
+  d["leg"] = g.leg;
+  d["u_d"] = g.u_d;
   return d;
 }
 

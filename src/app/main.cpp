@@ -63,6 +63,7 @@ void print_warnings(const Scenario& s, const std::string& type, const std::strin
 std::vector<std::string> keys_tables() {
   std::vector<std::string> t = controller_types();
   t.emplace_back("guidance");
+  t.emplace_back("speed");
   return t;
 }
 
@@ -346,7 +347,8 @@ int main(int argc, char** argv) {
       app.add_subcommand("keys", "print a controller's parameters (key, default, unit, range)");
   std::string keys_type = "aftc";
   keys->add_option("controller", keys_type,
-                   "aftc, annc or los-pid, or guidance (the keys of controller.<type>.guidance)")
+                   "aftc, annc or los-pid, guidance (the keys of controller.<type>.guidance) or "
+                   "speed (controller.speed)")
       ->check(CLI::IsMember(keys_tables()));
 
   CampaignArgs ca;

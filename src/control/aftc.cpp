@@ -79,8 +79,9 @@ AftcController::AftcController(ControllerContext ctx, AftcParams params)
       theta_u_(SingleParameterParams{params_.c_u, params_.sigma_u, params_.Theta_u_max}),
       zeta_r_(
           aux_params(params_.k_zeta_r1, params_.k_zeta_r0, params_.eps_r, params_.finite_time_aux)),
-      zeta_u_(aux_params(params_.k_zeta_u1, params_.k_zeta_u0, params_.eps_u,
-                         params_.finite_time_aux)) {
+      zeta_u_(
+          aux_params(params_.k_zeta_u1, params_.k_zeta_u0, params_.eps_u, params_.finite_time_aux)),
+      speed_(ctx_.path, ctx_.route, ctx_.u_d, ctx_.speed, ctx_.nominal, ctx_.limits) {
   const double h = ctx_.control_period;
   if (!(h > 0.0) || !std::isfinite(h))
     throw std::invalid_argument("control_period must be a finite number > 0");
@@ -182,7 +183,12 @@ void AftcController::reset(const Measurement& m) {
   state_ = collect();
   last_ = AftcStep{};
   last_.state = state_;
-  guidance_ = {st.guidance.theta, st.guidance.x_e, st.guidance.y_e, st.guidance.psi_d};
+  guidance_ = {st.guidance.theta,
+               st.guidance.x_e,
+               st.guidance.y_e,
+               st.guidance.psi_d,
+               speed_.leg_at(st.guidance.theta),
+               speed_.at(st.guidance.theta).u_d};
 }
 
 Wrench AftcController::update(const Measurement& m) {
@@ -221,12 +227,16 @@ Wrench AftcController::update(const Measurement& m) {
   const double tau_rc = -p.k_r * st.r_tilde + M.m33 * st.r_d_dot - d_hat.r - M.m33 * f.f_r - nn_r -
                         st.psi_tilde + M.m33 * p.k_zeta_r * zeta_r_.value();
 
-  // ---- surge, eqs. (55), (61), (67); u_d constant so u_d' = 0 (errata)
-  st.u_tilde = m.u - ctx_.u_d;          // eq. (55)
-  st.phi_u = phi_surge(m.u, m.v, m.r);  // eq. (61)
+  // ---- surge, eqs. (55), (61), (67); u_d' = 0 for a constant u_d (errata), else the speed
+  // profile's (docs/paths.md): m11 u_d' enters eq. (67) from the derivative of eq. (55).
+  const SpeedCommand sp = speed_.at(g.theta);
+  const double u_d_dot = sp.du_ds * g.theta_dot;  // theta is arc length on a waypoint path
+  st.u_tilde = m.u - sp.u_d;                      // eq. (55)
+  st.phi_u = phi_surge(m.u, m.v, m.r);            // eq. (61)
   const double nn_u = p.use_nn ? M.m11 * theta_u_.feedback(st.phi_u, st.u_tilde) : 0.0;
   const double tau_uc = -p.k_u * st.u_tilde - M.m11 * f.f_u - d_hat.u - nn_u +
-                        M.m11 * p.k_zeta_u * zeta_u_.value();  // eq. (67)
+                        M.m11 * p.k_zeta_u * zeta_u_.value() +
+                        (u_d_dot != 0.0 ? M.m11 * u_d_dot : 0.0);  // eq. (67) with u_d'
 
   st.command = {tau_uc, tau_rc};
   const Wrench applied = saturate(st.command, ctx_.limits);  // eq. (6), own limits
@@ -259,7 +269,7 @@ Wrench AftcController::update(const Measurement& m) {
   state_ = next;
   last_ = st;
 
-  guidance_ = {g.theta, g.x_e, g.y_e, g.psi_d};
+  guidance_ = {g.theta, g.x_e, g.y_e, g.psi_d, speed_.leg_at(g.theta), sp.u_d};
   double* sig = signals();
   sig[kPsiDc] = wrap_to_pi(st.psi_dc.value);  // wrapped like the psi_d column
   sig[kBetaHat] = g.beta_hat;

@@ -81,7 +81,8 @@ AnncController::AnncController(ControllerContext ctx, AnncParams params)
       r_filter_(params.T_r),
       // The LINEAR auxiliary systems: k_zeta0 = 0, eps irrelevant then.
       aux_u_(AuxiliaryParams{params.k_zeta_u1, 0.0, 1.0}),
-      aux_r_(AuxiliaryParams{params.k_zeta_r1, 0.0, 1.0}) {
+      aux_r_(AuxiliaryParams{params.k_zeta_r1, 0.0, 1.0}),
+      speed_(ctx_.path, ctx_.route, ctx_.u_d, ctx_.speed, ctx_.nominal, ctx_.limits) {
   params_.validate();
   const double h = ctx_.control_period;
   if (!(h > 0.0) || !std::isfinite(h))
@@ -113,7 +114,8 @@ void AnncController::reset(const Measurement& m) {
   // Filters start at their inputs, so that no boundary-layer error (and no derivative kick)
   // exists at t = 0: psi_dc(0) = psi_d(0), alpha_f(0) = alpha_r(0) with psi_dc_dot(0) = 0.
   const PathFrame f = path_frame(ctx_.path, state_.theta, m.x, m.y);
-  const double psi_d = wrap_to_pi(f.gamma_p - std::atan(f.y_e / params_.lookahead));  // (A1)
+  const double psi_d =
+      wrap_to_pi(leaky_alos_law(f.gamma_p, f.y_e, params_.lookahead, 0.0, 0.0, 0.0).psi_d);  // (A1)
   psi_filter_.reset(psi_d);
   r_filter_.reset(-params_.k_psi * wrap_to_pi(m.psi - psi_d));  // (A6) with psi_dc_dot = 0
 }
@@ -129,7 +131,9 @@ Wrench AnncController::update(const Measurement& m) {
   // Guidance: ALOS (A1) with the path variable of eq. (19).
   const PathFrame f = path_frame(ctx_.path, x.theta, m.x, m.y);
   const double U = std::hypot(m.u, m.v);
-  const double psi_d = wrap_to_pi(f.gamma_p - std::atan(f.y_e / p.lookahead) - x.beta_hat);
+  const LeakyAlosOutput law =
+      leaky_alos_law(f.gamma_p, f.y_e, p.lookahead, U, p.sigma_beta, x.beta_hat);  // (A1)-(A2)
+  const double psi_d = wrap_to_pi(law.psi_d);
   // (A5): T_psi psi_dc_dot = psi_d - psi_dc, psi_d unwrapped next to psi_dc (errata on eq. (47)).
   const double psi_in = unwrap_near(psi_d, psi_filter_.state());
   const Derivative1 psi_dc = psi_filter_.output(psi_in);
@@ -139,8 +143,12 @@ Wrench AnncController::update(const Measurement& m) {
   const double alpha_r = -p.k_psi * z1 + psi_dc.d1;
   // DSC filter (A7): r_d = alpha_f, r_d_dot = (alpha_r - alpha_f) / T_r.
   const Derivative1 rd = r_filter_.output(alpha_r);
-  const double z2 = m.r - rd.value;   // (A8)
-  const double z_u = m.u - ctx_.u_d;  // (A11); u_d constant, u_d_dot = 0 (errata)
+  const double z2 = m.r - rd.value;  // (A8)
+  // u_d along the path at the path variable (constant off waypoint paths, then u_d' = 0).
+  const double theta_dot = path_variable_rate(f, U, m.psi, p.k_s);  // eq. (19)
+  const SpeedCommand sp = speed_.at(x.theta);
+  const double u_d_dot = sp.du_ds * theta_dot;  // theta is arc length on a waypoint path
+  const double z_u = m.u - sp.u_d;              // (A11)
 
   // RBF networks (A9)-(A10): nn = W^T S(X), X = (u, v, r).
   basis_.evaluate(m.u, m.v, m.r, s_);
@@ -154,19 +162,17 @@ Wrench AnncController::update(const Measurement& m) {
   cmd.tau_r = -p.k_r * z2 - z1 + mp.m33 * rd.d1 - mp.m33 * fa.f_r - nn_r +
               mp.m33 * p.k_zeta_r * zeta_r;                                          // (A14)
   cmd.tau_u = -p.k_u * z_u - mp.m11 * fa.f_u - nn_u + mp.m11 * p.k_zeta_u * zeta_u;  // (A15)
+  if (u_d_dot != 0.0) cmd.tau_u += mp.m11 * u_d_dot;  // (A15) with u_d' (docs/paths.md)
 
   // Delta_tau = sat(tau_c) - tau_c, eq. (6) and errata, with the controller's own limits.
   const Wrench applied = saturate(cmd, ctx_.limits);
 
   // ---- Advance every state by one forward-Euler step (into copies, committed below) ----------
   State next = x;
-  next.theta = x.theta + h * path_variable_rate(f, U, m.psi, p.k_s);  // eq. (19)
+  next.theta = x.theta + h * theta_dot;  // eq. (19)
   if (p.adaptive_sideslip) {
-    const double rho = std::sqrt(square(p.lookahead) + square(f.y_e));
-    const double b =
-        x.beta_hat +
-        h * p.k_beta * (U * p.lookahead * f.y_e / rho - p.sigma_beta * x.beta_hat);  // (A2)
-    next.beta_hat = clamp(b, -p.beta_max, p.beta_max);  // projection, (A3)
+    const double b = x.beta_hat + h * p.k_beta * law.drive;  // (A2)
+    next.beta_hat = clamp(b, -p.beta_max, p.beta_max);       // projection, (A3)
   }
   FirstOrderDerivativeFilter psi_next = psi_filter_, r_next = r_filter_;
   psi_next.advance(psi_in, h);  // (A5)
@@ -196,7 +202,7 @@ Wrench AnncController::update(const Measurement& m) {
     return safe_command();
   }
 
-  guidance_ = {x.theta, f.x_e, f.y_e, psi_d};
+  guidance_ = {x.theta, f.x_e, f.y_e, psi_d, speed_.leg_at(x.theta), sp.u_d};
   double* sig = signals();
   sig[kPsiDc] = psi_dc.value;
   sig[kBetaHat] = x.beta_hat;

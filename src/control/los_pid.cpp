@@ -7,7 +7,9 @@ namespace coxswain {
 LosPidController::LosPidController(ControllerContext ctx, LosPidParams params)
     : Controller(std::move(ctx)),
       params_(std::move(params)),
-      guide_(ctx_.path, ctx_.route, params_.guidance) {
+      guide_(ctx_.path, ctx_.route, params_.guidance),
+      speed_(ctx_.path, ctx_.route, ctx_.u_d, ctx_.speed, ctx_.nominal, ctx_.limits,
+             params_.guidance.reference == "waypoints") {
   const VesselParams& m = ctx_.nominal;
   // Heading: m33 psi'' + d33 psi' = tau_r. PD + I placed at s^2 + 2 zeta w s + w^2.
   const double w = params_.omega_psi;
@@ -29,19 +31,27 @@ void LosPidController::reset(const Measurement& m) {
   guide_.reset(m);
   int_psi_ = 0.0;
   int_u_ = 0.0;
+  guidance_.u_d = speed_.at(guide_.arc()).u_d;
+  guidance_.leg = guide_.legs() ? guide_.state().leg : speed_.leg_at(guide_.arc());
 }
 
 Wrench LosPidController::update(const Measurement& m) {
   if (reject_nonfinite(m)) return safe_command();
   const double h = ctx_.control_period;
-  const GuidanceStep g = guide_.evaluate(m, ctx_.u_d);  // the guidance room's law
+  // u_d at the path variable the period starts from (it sets a speed-dependent look-ahead).
+  const SpeedCommand sp = speed_.at(guide_.arc());
+  const double u_d = sp.u_d;
+  const GuidanceStep g = guide_.evaluate(m, u_d);  // the guidance room's law
   const double psi_d = g.psi_d;
+  const double u_d_dot = sp.du_ds * g.theta_dot;  // theta is arc length on a waypoint path
 
   const double e_psi = wrap_to_pi(m.psi - psi_d);
-  const double e_u = m.u - ctx_.u_d;
+  const double e_u = m.u - u_d;
   const ActuatorLimits& lim = ctx_.limits;
   const double tau_r_free = -gains_.kp_psi * e_psi - gains_.kd_psi * m.r;
-  const double tau_u_free = ctx_.nominal.d11 * ctx_.u_d - gains_.kp_u * e_u;
+  // Feedforward d11 u_d + m11 u_d' of the nominal surge model m11 u' + d11 u = tau_u.
+  double tau_u_free = ctx_.nominal.d11 * u_d - gains_.kp_u * e_u;
+  if (u_d_dot != 0.0) tau_u_free += ctx_.nominal.m11 * u_d_dot;
   Wrench cmd{tau_u_free - gains_.ki_u * int_u_, tau_r_free - gains_.ki_psi * int_psi_};
 
   // Anti-windup by conditional integration: integrate only while the command is inside the
@@ -65,7 +75,7 @@ Wrench LosPidController::update(const Measurement& m) {
   int_psi_ = int_psi;
   int_u_ = int_u;
   guide_.set_state(next);
-  guidance_ = {g.theta, g.x_e, g.y_e, psi_d};
+  guidance_ = {g.theta, g.x_e, g.y_e, psi_d, guide_.legs() ? g.leg : speed_.leg_at(g.theta), u_d};
   signals()[0] = int_psi_;
   signals()[1] = int_u_;
   if (guide_.estimate_name()) signals()[2] = g.estimate;

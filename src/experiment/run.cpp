@@ -240,6 +240,38 @@ std::string summary_json(const Scenario& s, const RunArtifacts& run) {
                   {"outage", c->outage}};
     j["sensors"] = sj;
   }
+  if (const auto* poly = std::get_if<PolylinePath>(&s.path); poly && !r.waypoints.empty()) {
+    // Waypoint paths: when each waypoint's acceptance circle was reached (docs/outputs.md).
+    ordered_json wps = ordered_json::array(), missed = ordered_json::array();
+    for (std::size_t k = 0; k < r.waypoints.size(); ++k) {
+      const auto& p = poly->waypoints()[k];
+      ordered_json w;
+      w["index"] = k;
+      if (s.mission) w["source"] = s.mission->source[k];
+      w["x"] = p.x;
+      w["y"] = p.y;
+      if (s.loop.geodetic) {
+        const GeoPoint g = s.loop.geodetic->to_geo({p.x, p.y});
+        w["lat"] = g.lat_deg;
+        w["lon"] = g.lon_deg;
+      }
+      w["acceptance_radius"] = s.route.acceptance_radius[k];
+      w["reached"] = r.waypoints[k].reached;
+      w["t"] = r.waypoints[k].reached ? ordered_json(r.waypoints[k].t) : ordered_json(nullptr);
+      if (!r.waypoints[k].reached) missed.push_back(k);
+      wps.push_back(w);
+    }
+    if (s.mission) {
+      ordered_json m;
+      m["file"] = s.mission->file;
+      if (s.loop.geodetic)
+        m["origin"] = {{"lat", s.loop.geodetic->origin().lat_deg},
+                       {"lon", s.loop.geodetic->origin().lon_deg}};
+      j["mission"] = m;
+    }
+    j["waypoints"] = wps;
+    j["missed"] = missed;
+  }
   j["recorded_rows"] = run.recorder ? run.recorder->total_rows() : 0;
   j["warnings"] = run.warnings;
   // Names and paths come from the user and need not be UTF-8 (a Latin-1 scenario name, a file

@@ -71,12 +71,14 @@ PolylinePath::PolylinePath(std::vector<Waypoint> waypoints, double corner_radius
     segments_.push_back({s, waypoints_[i].x + hx[i] * start_cut,
                          waypoints_[i].y + hy[i] * start_cut, hx[i], hy[i], 0.0});
     s += line_len;
+    const double s_in = s;
     if (i + 2 < n && radius[i + 1] > 0.0) {
       const double kappa = (turn[i + 1] > 0 ? 1.0 : -1.0) / radius[i + 1];
       segments_.push_back({s, waypoints_[i + 1].x - hx[i] * end_cut,
                            waypoints_[i + 1].y - hy[i] * end_cut, hx[i], hy[i], kappa});
       s += std::abs(turn[i + 1]) * radius[i + 1];
     }
+    if (i + 2 < n) corners_.push_back({s_in, s, radius[i + 1], turn[i + 1]});
   }
   total_length_ = s;
 }

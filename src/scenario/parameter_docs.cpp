@@ -55,7 +55,9 @@ std::string parameter_table_markdown(const std::string& type) {
   if (type == "annc") return table_of(AnncParams{});
   if (type == "los-pid") return table_of(LosPidParams{});
   if (type == "guidance") return table_of(GuidanceParams{});
-  throw std::invalid_argument("no parameter table '" + type + "' (aftc, annc, los-pid, guidance)");
+  if (type == "speed") return table_of(SpeedParams{});
+  throw std::invalid_argument("no parameter table '" + type +
+                              "' (aftc, annc, los-pid, guidance, speed)");
 }
 
 }  // namespace coxswain

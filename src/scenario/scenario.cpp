@@ -11,13 +11,15 @@
 #include <sstream>
 
 #include "coxswain/core/math.hpp"
+#include "coxswain/scenario/mission_file.hpp"
 #include "sensor_section.hpp"
 #include "yaml_reader.hpp"
 
 namespace coxswain {
 namespace detail {
 const std::vector<std::pair<const char*, const char*>>& embedded_scenarios();
-}
+const std::vector<std::pair<const char*, const char*>>& embedded_files();
+}  // namespace detail
 
 namespace {
 
@@ -184,11 +186,102 @@ void read_initial_state(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
   r.finish();
 }
 
+/// The text of a mission file named in the scenario: an absolute path, or one relative to the
+/// scenario's folder (for a shipped scenario, among the shipped files). Empty optional (and an
+/// issue) when it cannot be read.
+std::optional<std::string> read_mission_text(const std::string& name, const YAML::Node& at,
+                                             ReadContext& ctx, std::string& resolved) {
+  namespace fs = std::filesystem;
+  const fs::path p(name);
+  if (ctx.shipped && p.is_relative()) {
+    resolved = (fs::path(ctx.base_dir) / p).lexically_normal().generic_string();
+    if (const char* text = shipped_file_text(resolved)) return std::string(text);
+    ctx.error(at, "path.file", "no shipped file '" + resolved + "' beside the shipped scenario");
+    return std::nullopt;
+  }
+  resolved =
+      p.is_absolute() || ctx.base_dir.empty() ? p.string() : (fs::path(ctx.base_dir) / p).string();
+  std::error_code ec;
+  if (!fs::is_regular_file(resolved, ec)) {
+    ctx.error(
+        at, "path.file",
+        "cannot open mission file '" + resolved + "'" +
+            (p.is_relative() ? " (relative names resolve against the scenario's folder)" : ""));
+    return std::nullopt;
+  }
+  std::ifstream in(resolved, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in || in.bad()) {
+    ctx.error(at, "path.file", "cannot read mission file '" + resolved + "'");
+    return std::nullopt;
+  }
+  return text.str();
+}
+
+/// path: {type: mission, file: route.plan | route.csv, corner_radius, acceptance_radius}.
+void read_mission(MapReader& r, Scenario& s, ReadContext& ctx) {
+  double corner = 5.0, acceptance = 5.0;
+  r.number("corner_radius", corner, Range::nonnegative(), "m", "fillet radius at corners");
+  const bool radius_given = r.has("acceptance_radius");
+  r.number("acceptance_radius", acceptance, Range::positive(), "m",
+           "acceptance radius of CSV waypoints without one, and of .plan waypoints with 0 (the "
+           "vehicle's default in MAVLink)");
+  std::string file;
+  r.text("file", file, "QGroundControl .plan or waypoint .csv, relative to the scenario's folder");
+  const YAML::Node at = r.node("file");
+  if (file.empty()) {
+    ctx.error(at.IsDefined() ? at : r.yaml(), "path.file",
+              "a mission path needs file: a QGroundControl .plan or a waypoint .csv");
+    return;
+  }
+  std::string ext = std::filesystem::path(file).extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".plan" && ext != ".csv") {
+    ctx.error(at, "path.file",
+              "found '" + file + "', expected a .plan (QGroundControl) or .csv file of waypoints");
+    return;
+  }
+  std::string resolved;
+  const auto text = read_mission_text(file, at, ctx, resolved);
+  if (!text) return;
+  const std::size_t before = ctx.issues.size();
+  Mission m = ext == ".plan"
+                  ? read_qgc_plan(*text, resolved,
+                                  radius_given ? std::optional<double>(acceptance) : std::nullopt,
+                                  ctx.issues)
+                  : read_waypoint_csv(*text, resolved, acceptance, ctx.issues);
+  if (ctx.issues.size() != before) return;
+  // A reversal (a 180 degree turn) cannot be filleted: located at the waypoint's source.
+  for (std::size_t k = 1; k + 1 < m.waypoints.size(); ++k) {
+    const auto& a = m.waypoints[k - 1];
+    const auto& b = m.waypoints[k];
+    const auto& c = m.waypoints[k + 1];
+    const double t = std::atan2((b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x),
+                                (b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y));
+    if (std::abs(t) > kPi - 1e-6)
+      ctx.issues.push_back({resolved, 0, 0, m.source[k],
+                            "the route turns back on itself here (a 180 degree turn), which no "
+                            "path can follow; add a waypoint to the side"});
+  }
+  if (ctx.issues.size() != before) return;
+  try {
+    s.path = PolylinePath(m.waypoints, corner);
+  } catch (const std::invalid_argument& e) {
+    ctx.error(at, "path.file", std::string("degenerate geometry: ") + e.what());
+    return;
+  }
+  s.route = Route{m.acceptance_radius, m.leg_speed};
+  s.loop.geodetic = m.frame;
+  s.mission = std::move(m);
+}
+
 void read_path(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
   MapReader r(n, "path", ctx);
   if (!r.valid()) return;
   std::string type = path_type_name(s.path);
-  r.choice("type", type, {"straight", "sine", "circle", "waypoints"}, "path type");
+  r.choice("type", type, {"straight", "sine", "circle", "waypoints", "mission"}, "path type");
+  if (type != "mission") s.mission.reset();
   if (type == "straight") {
     StraightLine p = std::holds_alternative<StraightLine>(s.path) ? std::get<StraightLine>(s.path)
                                                                   : StraightLine{};
@@ -215,6 +308,8 @@ void read_path(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
     r.choice("direction", dir, {"clockwise", "counterclockwise"}, "direction of travel");
     p.clockwise = dir == "clockwise";
     s.path = p;
+  } else if (type == "mission") {
+    read_mission(r, s, ctx);
   } else {
     double corner = 5.0, acceptance = 5.0;
     r.number("corner_radius", corner, Range::nonnegative(), "m", "fillet radius at corners");
@@ -338,6 +433,32 @@ void read_guidance(MapReader& r, GuidanceParams& p, const Path& path) {
                           path_type_name(path) + ")");
 }
 
+/// controller.aftc.guidance: AFTC's backstepping yaw law is derived for IALOS (its delta of
+/// eq. (24) and the beta_hat law of eq. (18) come from eq. (17)), so law ialos on the path
+/// variable is the one combination it accepts; its gains are AFTC's own (k_beta, Delta, k_s).
+/// Every other choice is refused with the reason (docs/guidance.md, "AFTC").
+void read_aftc_guidance(MapReader& a, ReadContext& ctx) {
+  if (!a.has("guidance")) return;
+  MapReader g(a.node("guidance"), "controller.aftc.guidance", ctx);
+  if (!g.valid()) return;
+  std::string law = "ialos", reference = "path";
+  g.choice("law", law, {"los", "ilos", "alos", "ialos"}, "heading law (AFTC: ialos only)");
+  g.choice("reference", reference, {"path", "waypoints"}, "reference (AFTC: path only)");
+  g.finish();
+  if (law != "ialos")
+    ctx.error(g.yaml()["law"], "controller.aftc.guidance.law",
+              "AFTC takes law ialos only: its yaw law (eqs. (24), (38), (54)) is the backstepping "
+              "of eq. (17) with the sideslip law (18), and the derivation for '" +
+                  law +
+                  "' has not been done (docs/guidance.md, AFTC); use controller type los-pid "
+                  "for that law");
+  if (reference != "path")
+    ctx.error(g.yaml()["reference"], "controller.aftc.guidance.reference",
+              "AFTC takes reference path only: eq. (19) moves theta along the (filleted) path; "
+              "waypoint switching makes gamma_p jump, which the tracking differentiator of "
+              "eq. (47) and the term psi_dc'' of eq. (49) cannot follow");
+}
+
 void read_controller(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
   MapReader r(n, "controller", ctx);
   std::string type = s.controller.type;
@@ -345,7 +466,12 @@ void read_controller(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
   s.controller.type = type;
   r.number("u_d", s.controller.u_d, Range::positive(), "m/s", "desired surge speed");
   {
+    MapReader sp(r.node("speed"), "controller.speed", ctx);
+    ParamsReader<SpeedParams>::read(sp, s.controller.speed);
+  }
+  {
     MapReader a(r.node("aftc"), "controller.aftc", ctx);
+    read_aftc_guidance(a, ctx);
     ParamsReader<AftcParams>::read(a, s.controller.aftc);
   }
   {
@@ -425,10 +551,25 @@ const std::vector<std::string>& controller_types() {
   return t;
 }
 
+namespace {
+Scenario load_text(const std::string& yaml, const std::string& source,
+                   const std::vector<std::string>& overrides, const std::string& base_dir,
+                   bool shipped);
+}  // namespace
+
 Scenario load_scenario_text(const std::string& yaml, const std::string& source,
                             const std::vector<std::string>& overrides) {
+  return load_text(yaml, source, overrides, "", false);
+}
+
+namespace {
+Scenario load_text(const std::string& yaml, const std::string& source,
+                   const std::vector<std::string>& overrides, const std::string& base_dir,
+                   bool shipped) {
   ReadContext ctx;
   ctx.file = source;
+  ctx.base_dir = base_dir;
+  ctx.shipped = shipped;
   YAML::Node root;
   try {
     root = YAML::Load(yaml);
@@ -467,6 +608,7 @@ Scenario load_scenario_text(const std::string& yaml, const std::string& source,
   s.keys = std::move(ctx.keys);
   return s;
 }
+}  // namespace
 
 Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
@@ -474,7 +616,8 @@ Scenario load_scenario_file(const std::string& path, const std::vector<std::stri
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw ScenarioError({{path, 0, 0, "", "cannot read the scenario file"}});
-  return load_scenario_text(text.str(), path, overrides);
+  return load_text(text.str(), path, overrides, std::filesystem::path(path).parent_path().string(),
+                   false);
 }
 
 Scenario default_scenario(const std::vector<std::string>& overrides) {
@@ -485,6 +628,12 @@ std::vector<std::string> shipped_scenarios() {
   std::vector<std::string> names;
   for (const auto& [name, text] : detail::embedded_scenarios()) names.emplace_back(name);
   return names;
+}
+
+const char* shipped_file_text(const std::string& relative_path) {
+  for (const auto& [n, text] : detail::embedded_files())
+    if (relative_path == n) return text;
+  return nullptr;
 }
 
 const char* shipped_scenario_text(const std::string& name) {
@@ -500,7 +649,8 @@ Scenario load_scenario(const std::string& name_or_file, const std::vector<std::s
   std::string name = name_or_file;
   if (name.size() > 5 && name.ends_with(".yaml")) name.resize(name.size() - 5);
   if (const char* text = shipped_scenario_text(name)) {
-    Scenario s = load_scenario_text(text, name + ".yaml (shipped)", overrides);
+    Scenario s = load_text(text, name + ".yaml (shipped)", overrides,
+                           std::filesystem::path(name).parent_path().generic_string(), true);
     return s;
   }
   if (std::filesystem::exists(name_or_file, ec))
@@ -523,6 +673,7 @@ std::unique_ptr<Controller> make_controller(const Scenario& s, const std::string
   ctx.limits = s.truth.limits;   // the vessel's own actuator limits
   ctx.control_period = s.loop.control_period;
   ctx.u_d = s.controller.u_d;
+  ctx.speed = s.controller.speed;
   // A controller refuses gains that do not fit together or the period (std::invalid_argument,
   // naming the gain): reported like every other input error, with the file and the section.
   try {

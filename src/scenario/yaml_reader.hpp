@@ -22,6 +22,10 @@ struct ReadContext {
   std::set<std::string> overridden;  // key paths set by --set (their marks mean nothing)
   std::vector<InputIssue> issues;
   std::vector<ScenarioKey> keys;  // the value each key took (Scenario::keys)
+  /// Where relative file names (path.file) resolve: the scenario file's folder, or for a shipped
+  /// scenario its folder among the shipped files ("missions/").
+  std::string base_dir;
+  bool shipped = false;
 
   void error(const YAML::Node& at, const std::string& key_path, const std::string& message);
   /// Records the value a key took; a key read twice keeps its last value.

@@ -30,6 +30,9 @@ std::vector<std::string> record_columns(const Controller& c, const RunMonitor* m
     for (const auto& n : SensorModel::column_names()) cols.push_back(n);
     cols.insert(cols.end(), {"x_e_meas", "y_e_meas"});  // the controller's own errors
   }
+  if (std::holds_alternative<PolylinePath>(c.context().path))
+    cols.insert(cols.end(), {"leg", "u_d"});
+  if (cfg && cfg->geodetic) cols.insert(cols.end(), {"lat", "lon"});
   return cols;
 }
 
@@ -68,9 +71,15 @@ ClosedLoop::ClosedLoop(const LoopConfig& cfg, const PlantTruth& truth, const Ves
       sensor_column_(recorder && sensors_.enabled()
                          ? recorder->column_index(SensorModel::column_names().front())
                          : Recorder::npos),
+      leg_column_(recorder ? recorder->column_index("leg") : Recorder::npos),
+      geo_column_(recorder && cfg.geodetic ? recorder->column_index("lat") : Recorder::npos),
       state_(initial),
       n_(cfg.periods()) {
   state_.psi = wrap_to_pi(state_.psi);
+  const ControllerContext& ctx = controller_.context();
+  if (const auto* poly = std::get_if<PolylinePath>(&ctx.path);
+      poly && ctx.route.acceptance_radius.size() == poly->waypoints().size())
+    progress_.emplace(poly->waypoints(), ctx.route.acceptance_radius);
   controller_.reset(sensors_.start(state_));
 }
 
@@ -103,6 +112,7 @@ bool ClosedLoop::step() {
     y_e = truth_frame.y_e;
   }
   metrics_.add(t, x_e, y_e, cmd, applied);
+  if (progress_) progress_->add(t, s.x, s.y);
   result_.fault_periods += controller_.fault();
   double v_mon = 0.0;
   if (monitor_) {
@@ -155,6 +165,15 @@ bool ClosedLoop::step() {
       row[sensor_column_ + n] = g.x_e;
       row[sensor_column_ + n + 1] = g.y_e;
     }
+    if (leg_column_ != Recorder::npos) {
+      row[leg_column_] = static_cast<double>(g.leg);
+      row[leg_column_ + 1] = g.u_d;
+    }
+    if (geo_column_ != Recorder::npos) {
+      const GeoPoint geo = cfg_.geodetic->to_geo({s.x, s.y});
+      row[geo_column_] = geo.lat_deg;
+      row[geo_column_ + 1] = geo.lon_deg;
+    }
   }
   result_.t_end = t;
   result_.final_state = s;
@@ -196,6 +215,7 @@ RunResult ClosedLoop::finish() {
   result_.metrics = metrics_.result();
   if (monitor_) result_.monitor = mon_;
   if (sensors_.enabled()) result_.sensors = sensors_.stats();
+  if (progress_) result_.waypoints = progress_->visits();
   return result_;
 }
 

@@ -248,6 +248,7 @@ class AftcController final : public Controller {
   FiniteTimeAuxiliary zeta_r_, zeta_u_;
   AftcState state_;
   AftcStep last_;
+  SpeedProfile speed_;  // u_d along the path (constant off waypoint paths)
 };
 
 }  // namespace coxswain

@@ -4,7 +4,7 @@
 // of errata.md (last section), with every equation numbered (A1)...(A21) in docs/annc.md:
 //
 //   guidance   ALOS with an adaptive, leaky, projected sideslip estimate (A1)-(A3), path
-//              variable by eq. (19);
+//              variable by eq. (19) (the law: leaky_alos_law, guidance/los_laws.hpp);
 //   heading    dynamic surface control: psi_d_dot and the virtual yaw rate's derivative from
 //              FIRST-ORDER filters (A4)-(A8), not the paper's tracking differentiators;
 //   model      RBF networks with a FULL weight vector (125 weights per axis) and leakage
@@ -24,6 +24,7 @@
 #include "coxswain/control/controller.hpp"
 #include "coxswain/core/params.hpp"
 #include "coxswain/filter/tracking_differentiator.hpp"
+#include "coxswain/guidance/los_laws.hpp"
 #include "coxswain/guidance/path_frame.hpp"
 
 namespace coxswain {
@@ -176,6 +177,7 @@ class AnncController final : public Controller {
   FirstOrderDerivativeFilter r_filter_;    // (A7), input alpha_r
   FiniteTimeAuxiliary aux_u_, aux_r_;      // (A16)-(A17): eqs. (65), (52) with k_zeta0 = 0
   AnncRbfBasis::Vector s_{};               // workspace: basis values of the current period
+  SpeedProfile speed_;                     // u_d along the path (constant off waypoint paths)
 };
 
 }  // namespace coxswain

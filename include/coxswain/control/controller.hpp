@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "coxswain/core/types.hpp"
+#include "coxswain/guidance/speed_profile.hpp"
 #include "coxswain/path/path.hpp"
 #include "coxswain/path/route.hpp"
 #include "coxswain/vessel/vessel_model.hpp"
@@ -21,15 +22,20 @@ struct ControllerContext {
   VesselParams nominal;          // the nominal model M, C(v), D (not the deviated truth)
   ActuatorLimits limits;         // its own actuators' limits (eq. 6)
   double control_period = 0.01;  // h (s): internal states are integrated once per period
-  double u_d = 1.0;              // desired surge speed (m/s); constant, so u_d_dot = 0 (errata)
+  double u_d = 1.0;              // desired surge speed (m/s): on a waypoint path, of the legs
+                                 // without a speed of their own (route.leg_speed)
+  SpeedParams speed;             // corner slow-down and ramps along a waypoint path
+                                 // (guidance/speed_profile.hpp); u_d constant elsewhere
 };
 
 /// Guidance quantities every controller reports, so that metrics compare like with like.
 struct GuidanceOutput {
-  double theta = 0.0;  // path variable
-  double x_e = 0.0;    // along-track error (m), eq. (10)
-  double y_e = 0.0;    // cross-track error (m), eq. (10)
-  double psi_d = 0.0;  // desired heading (rad), wrapped to (-pi, pi]
+  double theta = 0.0;   // path variable
+  double x_e = 0.0;     // along-track error (m), eq. (10)
+  double y_e = 0.0;     // cross-track error (m), eq. (10)
+  double psi_d = 0.0;   // desired heading (rad), wrapped to (-pi, pi]
+  std::size_t leg = 0;  // active leg of a waypoint path (0 for other paths)
+  double u_d = 0.0;     // desired surge speed this period (m/s)
 };
 
 class Controller {

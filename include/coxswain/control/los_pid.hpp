@@ -47,6 +47,7 @@ class LosPidController final : public Controller {
   LosPidParams params_;
   Gains gains_{};
   Guidance guide_;
+  SpeedProfile speed_;    // u_d along the path (constant off waypoint paths)
   double int_psi_ = 0.0;  // integral of the heading error (rad s)
   double int_u_ = 0.0;    // integral of the surge error (m)
 };

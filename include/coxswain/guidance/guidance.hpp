@@ -115,6 +115,8 @@ class Guidance {
   GuidanceState next_state(const GuidanceStep& step, double h) const;
   void set_state(const GuidanceState& s);
   const GuidanceState& state() const { return s_; }
+  /// The path variable on the controller's path (GuidanceStep::theta) of the current state.
+  double arc() const { return legs_ ? legs_->start_arc(s_.leg) + s_.theta : s_.theta; }
 
   const GuidanceParams& params() const { return p_; }
   /// CSV column name of the law's state ("y_int", "beta_hat"), or nullptr for los.

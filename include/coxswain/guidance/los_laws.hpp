@@ -44,4 +44,23 @@ inline LawOutput alos_law(double gamma_p, double y_e, double Delta, double gamma
   return {gamma_p - beta_hat - std::atan(y_e / Delta), gamma * Delta * y_e / norm2(Delta, y_e)};
 }
 
+/// The comparison controller ANNC's guidance, (A1)-(A3) of docs/annc.md: ALOS with a leaky
+/// sideslip estimate (sigma-modification), the stand-in for the paper's reference [17]:
+///   psi_d     = gamma_p - atan(y_e / Delta) - beta_hat                                   (A1)
+///   beta_hat' = k_beta drive,  drive = U Delta y_e / sqrt(Delta^2 + y_e^2) - sigma beta_hat (A2)
+/// projected onto [-beta_max, beta_max] by the caller (A3). The drive is returned without
+/// k_beta so that the caller's forward-Euler step h k_beta drive rounds as it always has.
+/// Leakage makes the equilibrium beta_hat = U Delta y_e / (sigma sqrt(Delta^2 + y_e^2)): a small
+/// offset y_e remains (docs/annc.md).
+struct LeakyAlosOutput {
+  double psi_d = 0.0;  // desired heading (rad), not wrapped
+  double drive = 0.0;  // beta_hat' / k_beta (m^2/s; k_beta in rad/m^2, docs/annc.md)
+};
+
+inline LeakyAlosOutput leaky_alos_law(double gamma_p, double y_e, double Delta, double U,
+                                      double sigma, double beta_hat) {
+  const double rho = std::sqrt(square(Delta) + square(y_e));
+  return {gamma_p - std::atan(y_e / Delta) - beta_hat, U * Delta * y_e / rho - sigma * beta_hat};
+}
+
 }  // namespace coxswain

@@ -53,6 +53,14 @@ class PolylinePath {
   double length() const { return total_length_; }
   const std::vector<Waypoint>& waypoints() const { return waypoints_; }
   double corner_radius() const { return corner_radius_; }
+  /// The turn at an interior waypoint: where its fillet starts and ends (arc length; equal when
+  /// the corner is sharp), the fillet's radius (0: sharp; less than corner_radius where a short
+  /// leg caps it) and the signed turn angle (rad, + clockwise in NED).
+  struct Corner {
+    double s_in, s_out, radius, turn;
+  };
+  /// One per interior waypoint: corners()[k] is the turn at waypoints()[k + 1].
+  const std::vector<Corner>& corners() const { return corners_; }
 
  private:
   struct Segment {
@@ -64,6 +72,7 @@ class PolylinePath {
   std::vector<Waypoint> waypoints_;
   double corner_radius_;
   std::vector<Segment> segments_;
+  std::vector<Corner> corners_;
   double total_length_ = 0.0;
 };
 

@@ -2,12 +2,14 @@
 // A scenario: everything one simulation needs, as plain validated structs. Loaded from YAML
 // (docs/scenarios.md, key by key) with --set overrides, or built in code.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "coxswain/control/aftc.hpp"
 #include "coxswain/control/annc.hpp"
 #include "coxswain/control/los_pid.hpp"
+#include "coxswain/path/mission.hpp"
 #include "coxswain/path/path.hpp"
 #include "coxswain/scenario/diagnostics.hpp"
 #include "coxswain/sim/closed_loop.hpp"
@@ -16,7 +18,8 @@ namespace coxswain {
 
 struct ControllerSpec {
   std::string type = "aftc";  // aftc | annc | los-pid
-  double u_d = 1.0;           // desired surge speed (m/s)
+  double u_d = 1.0;           // desired surge speed (m/s); of the legs without their own speed
+  SpeedParams speed;          // controller.speed: corner slow-down, ramps (docs/paths.md)
   AftcParams aftc;
   AnncParams annc;
   LosPidParams los_pid;
@@ -50,7 +53,8 @@ struct Scenario {
   std::string disturbance_preset;
   VesselState initial;
   Path path = StraightLine{};
-  Route route;  // acceptance radii (and leg speeds) of a waypoint path
+  Route route;                     // acceptance radii (and leg speeds) of a waypoint path
+  std::optional<Mission> mission;  // path type mission: the file's waypoints, sources, origin
   ControllerSpec controller;
   OutputSpec output;
   std::vector<ScenarioKey> keys;  // every scalar key the loader resolved, in reading order
@@ -77,6 +81,9 @@ Scenario load_scenario(const std::string& name_or_file,
 Scenario default_scenario(const std::vector<std::string>& overrides = {});
 /// Names of the shipped scenarios ("paper/straight-weak", ...).
 std::vector<std::string> shipped_scenarios();
+/// Text of a shipped data file beside the scenarios (a mission, "missions/harbour.plan"), or
+/// nullptr.
+const char* shipped_file_text(const std::string& relative_path);
 /// YAML text of a shipped scenario, or nullptr.
 const char* shipped_scenario_text(const std::string& name);
 

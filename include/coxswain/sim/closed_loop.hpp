@@ -6,6 +6,8 @@
 
 #include "coxswain/control/controller.hpp"
 #include "coxswain/metrics/metrics.hpp"
+#include "coxswain/metrics/waypoint_progress.hpp"
+#include "coxswain/path/flat_earth.hpp"
 #include "coxswain/sensor/sensor_model.hpp"
 #include "coxswain/sim/integrator.hpp"
 #include "coxswain/sim/recorder.hpp"
@@ -28,6 +30,9 @@ struct LoopConfig {
   DivergenceBounds bounds;
   MetricsConfig metrics;
   SensorConfig sensors;  // off by default: the controller sees the truth
+  /// The geodetic origin of the NED frame (missions in latitude and longitude): the record gains
+  /// the columns lat, lon of the true position.
+  std::optional<FlatEarth> geodetic;
   /// Number of control periods, round(duration / h).
   long periods() const;
 };
@@ -58,14 +63,16 @@ struct RunResult {
   Metrics metrics;
   long fault_periods = 0;  // periods in which the controller raised its fault flag
   std::optional<MonitorSummary> monitor;
-  std::optional<SensorStats> sensors;  // when the sensor model was on
+  std::optional<SensorStats> sensors;    // when the sensor model was on
+  std::vector<WaypointVisit> waypoints;  // waypoint paths: when each waypoint was reached
 };
 
 /// Columns recorded before the controller's own signals (docs/outputs.md).
 const std::vector<std::string>& base_columns();
 
 /// Builds the recorder columns for a controller (and monitor), with those of the parts `cfg`
-/// enables (the sensor model's measured state), and the row capacity for a run. The loop records
+/// enables (the sensor model's measured state; lat, lon), the active leg and u_d on a waypoint
+/// path, and the row capacity for a run. The loop records
 /// what the recorder has columns for.
 std::vector<std::string> record_columns(const Controller& c, const RunMonitor* monitor,
                                         const LoopConfig* cfg = nullptr);
@@ -95,6 +102,8 @@ class ClosedLoop {
   MetricsAccumulator metrics_;
   SensorModel sensors_;  // truth -> what the controller sees
   std::size_t sensor_column_;
+  std::size_t leg_column_, geo_column_;  // Recorder::npos when absent
+  std::optional<WaypointProgress> progress_;
   VesselState state_;
   RunResult result_;
   MonitorSummary mon_;
