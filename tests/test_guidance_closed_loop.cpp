@@ -76,3 +76,30 @@ TEST(GuidanceClosedLoop, LosKeepsItsOffsetTheOthersRemoveIt) {
   EXPECT_NEAR(ialos.y_e, ialos.tan_beta / (ialos.U * cos_beta + 1.0 / kDelta), kSettled);
   EXPECT_GT(ialos.y_e, 0.05);
 }
+
+// The same on a waypoint mission (scenarios/guidance/harbour-sway.yaml: the harbour mission at
+// 1 m/s with a 15 N sway force, tan(beta) = 0.15): on the last leg LOS holds its offset
+// Delta tan(beta) = 1.5 m, ILOS and ALOS bring it below a fifth of that within 40 s of the last
+// corner (docs/guidance.md, "Comparison").
+TEST(GuidanceClosedLoop, OnAMissionLosKeepsItsOffsetTheOthersShrinkIt) {
+  for (const char* law : {"los", "ilos", "alos"}) {
+    SCOPED_TRACE(law);
+    const Scenario s = load_scenario("guidance/harbour-sway",
+                                     {std::string("controller.los_pid.guidance.law=") + law});
+    const RunArtifacts run = run_scenario(s, "los-pid");
+    ASSERT_EQ(run.result.status, RunStatus::ok);
+    const Recorder& rec = *run.recorder;
+    const std::size_t iy = rec.column_index("y_e"), ileg = rec.column_index("leg");
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t r = 0; r < rec.rows(); ++r) {
+      const double* row = rec.data().data() + r * rec.columns();
+      if (row[ileg] == 3.0 && row[0] >= 280.0) sum += row[iy], ++n;
+    }
+    ASSERT_GT(n, 100);
+    if (std::string(law) == "los")
+      EXPECT_NEAR(sum / n, 1.5, 0.02);
+    else
+      EXPECT_LT(std::abs(sum / n), 0.3);
+  }
+}

@@ -80,6 +80,7 @@ ClosedLoop::ClosedLoop(const LoopConfig& cfg, const PlantTruth& truth, const Ves
   if (const auto* poly = std::get_if<PolylinePath>(&ctx.path);
       poly && ctx.route.acceptance_radius.size() == poly->waypoints().size())
     progress_.emplace(poly->waypoints(), ctx.route.acceptance_radius);
+  if (progress_) result_.waypoints.resize(progress_->visits().size());  // finish() copies into it
   controller_.reset(sensors_.start(state_));
 }
 
@@ -215,8 +216,11 @@ RunResult ClosedLoop::finish() {
   result_.metrics = metrics_.result();
   if (monitor_) result_.monitor = mon_;
   if (sensors_.enabled()) result_.sensors = sensors_.stats();
-  if (progress_) result_.waypoints = progress_->visits();
-  return result_;
+  if (progress_) {
+    const auto& v = progress_->visits();
+    std::copy(v.begin(), v.end(), result_.waypoints.begin());
+  }
+  return std::move(result_);  // no copy of the waypoint list: finish() ends the run
 }
 
 RunResult simulate(const LoopConfig& cfg, const PlantTruth& truth, const VesselState& initial,

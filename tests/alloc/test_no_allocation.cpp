@@ -74,7 +74,9 @@ void expect_no_allocation_in_loop(const Scenario& s, const char* type) {
 }  // namespace
 
 TEST_P(NoAllocation, ClosedLoopAfterSetUp) {
-  for (const char* scenario : {"paper/straight-weak", "paper/curve-strong"}) {
+  // missions/harbour: a mission with leg speeds and corner limits (the speed profile), waypoint
+  // reach times and the lat/lon columns.
+  for (const char* scenario : {"paper/straight-weak", "paper/curve-strong", "missions/harbour"}) {
     SCOPED_TRACE(scenario);
     expect_no_allocation_in_loop(load_scenario(scenario, {"duration=50", "output.record_every=3"}),
                                  GetParam());

@@ -88,7 +88,7 @@ class ClosedLoop {
   /// One control period: measure, control, saturate, record, integrate. Returns false when the
   /// run is over (the last period done, or diverged).
   bool step();
-  /// Flushes the recorder and returns the result.
+  /// Flushes the recorder and returns the result; once, at the end (the result moves out).
   RunResult finish();
   const VesselState& state() const { return state_; }
   long period() const { return k_; }
