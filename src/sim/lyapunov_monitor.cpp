@@ -34,7 +34,7 @@ LyapunovTerms AftcLyapunovMonitor::compute(const AftcController& c, const Vessel
            0.5 * M.m33 * (square(r_tilde) + square(Theta_r_tilde) + square(z.zeta_r));
 
   // eq. (78): Theta_u of eq. (62) from the true deviation.
-  const double u_tilde = s.u - c.context().u_d;
+  const double u_tilde = s.u - c.guidance().u_d;  // the u_d of this period (docs/paths.md)
   const double Theta_u_tilde = theta_surge_true(M, dev.k_u) - z.Theta_u_hat;
   L.V_ua = 0.5 * M.m11 * (square(u_tilde) + square(Theta_u_tilde) + square(z.zeta_u));
 
