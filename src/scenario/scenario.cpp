@@ -445,7 +445,12 @@ void read_aftc_guidance(MapReader& a, ReadContext& ctx) {
   g.choice("law", law, {"los", "ilos", "alos", "ialos"}, "heading law (AFTC: ialos only)");
   g.choice("reference", reference, {"path", "waypoints"}, "reference (AFTC: path only)");
   g.finish();
-  if (law != "ialos")
+  if (law == "los")
+    ctx.error(g.yaml()["law"], "controller.aftc.guidance.law",
+              "AFTC takes law ialos only: los (IALOS with beta_hat frozen at 0) is sound for its "
+              "backstepping design but not implemented in AFTC yet (docs/guidance.md, AFTC); use "
+              "controller type los-pid for it");
+  else if (law != "ialos")
     ctx.error(g.yaml()["law"], "controller.aftc.guidance.law",
               "AFTC takes law ialos only: its yaw law (eqs. (24), (38), (54)) is the backstepping "
               "of eq. (17) with the sideslip law (18), and the derivation for '" +
