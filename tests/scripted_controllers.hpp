@@ -39,4 +39,22 @@ class AlternatingController final : public Controller {
   long k_ = 0;
 };
 
+/// Returns the safe command with the fault flag raised in the periods [from, to) (counted from 0
+/// at the first update), zero otherwise: a controller whose faults are known exactly.
+class FaultingController final : public Controller {
+ public:
+  FaultingController(long from, long to, ControllerContext ctx = {})
+      : Controller(std::move(ctx)), from_(from), to_(to) {}
+  const char* type() const override { return "faulting"; }
+  void reset(const Measurement&) override { k_ = 0; }
+  Wrench update(const Measurement&) override {
+    fault_ = k_ >= from_ && k_ < to_;
+    ++k_;
+    return safe_command();
+  }
+
+ private:
+  long from_, to_, k_ = 0;
+};
+
 }  // namespace coxswain::test

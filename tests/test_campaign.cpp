@@ -255,7 +255,7 @@ TEST(CampaignRun, RowMetricsEqualThoseOfRunScenario) {
     const RunArtifacts run = run_scenario(load_scenario(o.scenario, v.overrides));
     const auto f = fields_of(campaign_row(plan, i));
     std::size_t col = 1 + v.values.size();
-    EXPECT_EQ(f[col], run.result.status == RunStatus::ok ? "ok" : "diverged");
+    EXPECT_EQ(f[col], run_status_name(run.result.status));
     for (const auto& [name, value] : metric_list(run.result.metrics)) {
       ++col;
       if (std::isnan(value))

@@ -395,10 +395,10 @@ TEST(PropertyControllers, StuckSensorsAndRecovery) {
   }
 }
 
-// Extreme gains: a short closed-loop run ends ok or diverged, never with a non-finite value in the
-// record and never outside the limits; or the controller refuses the gains when it is built
-// (make_controller's ScenarioError: an unstable discretisation), which the CLI reports as invalid
-// input.
+// Extreme gains: a short closed-loop run ends ok, faulted or diverged, never with a non-finite
+// value in the record and never outside the limits; or the controller refuses the gains when it is
+// built (make_controller's ScenarioError: an unstable discretisation), which the CLI reports as
+// invalid input.
 TEST(PropertyControllers, ExtremeGainsGiveFiniteRecordsOrDivergedStatus) {
   const std::vector<std::vector<std::string>> cases = {
       {"controller.aftc.k_r=1e9"},
@@ -425,7 +425,7 @@ TEST(PropertyControllers, ExtremeGainsGiveFiniteRecordsOrDivergedStatus) {
       {"controller.type=los-pid", "controller.los_pid.guidance.Delta=1e-9"},
       {"controller.type=los-pid", "controller.los_pid.integral_psi=1e9"},
   };
-  int ok = 0, diverged = 0, refused = 0;
+  int ok = 0, faulted = 0, diverged = 0, refused = 0;
   for (auto sets : cases) {
     SCOPED_TRACE(sets.back());
     sets.push_back("duration=20");
@@ -444,6 +444,9 @@ TEST(PropertyControllers, ExtremeGainsGiveFiniteRecordsOrDivergedStatus) {
     const RunResult& r = run.result;
     if (r.status == RunStatus::ok) {
       ++ok;
+    } else if (r.status == RunStatus::faulted) {  // the safe command: still finite and limited
+      ++faulted;
+      EXPECT_GT(r.fault_periods, 0);
     } else {
       ++diverged;
       EXPECT_FALSE(r.reason.empty());
@@ -479,9 +482,10 @@ TEST(PropertyControllers, ExtremeGainsGiveFiniteRecordsOrDivergedStatus) {
       }
   }
   RecordProperty("ok", ok);
+  RecordProperty("faulted", faulted);
   RecordProperty("diverged", diverged);
   RecordProperty("refused", refused);
-  EXPECT_GT(ok + diverged, static_cast<int>(cases.size()) / 2);
+  EXPECT_GT(ok + faulted + diverged, static_cast<int>(cases.size()) / 2);
 }
 
 // Degenerate geometry that scenarios cannot express (they reject radius <= 0, wavelength <= 0,
@@ -540,7 +544,7 @@ TEST(PropertyControllers, ClosedLoopOnDegeneratePathHasFiniteRecord) {
 }
 
 // The same through the CLI: timeseries.csv never holds "nan" (nor "inf", but in lyapunov_V), the
-// exit code is 0 (ok), 3 (diverged) or 2 (gains refused), never a crash.
+// exit code is 0 (ok), 3 (diverged), 5 (faulted) or 2 (gains refused), never a crash.
 TEST(PropertyControllers, ExtremeGainsThroughTheCliNeverWriteNaN) {
   const auto work = test::scratch_dir("extreme_cli");
   const char* const cases[] = {"--set controller.aftc.k_r=1e9",
@@ -558,7 +562,7 @@ TEST(PropertyControllers, ExtremeGainsThroughTheCliNeverWriteNaN) {
         test::run_cli("run paper/straight-weak --set duration=20 --set output.record_every=1 " +
                           std::string(extra) + " --out '" + out.string() + "'",
                       work);
-    ASSERT_TRUE(r.code == 0 || r.code == 2 || r.code == 3) << r.code << " " << r.err;
+    ASSERT_TRUE(r.code == 0 || r.code == 2 || r.code == 3 || r.code == 5) << r.code << " " << r.err;
     if (r.code == 2) continue;
     const std::string csv = test::slurp((out / "timeseries.csv").string());
     ASSERT_FALSE(csv.empty());

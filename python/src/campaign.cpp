@@ -41,7 +41,7 @@ py::array column_array(const std::string& name, const std::vector<std::string>& 
     for (std::size_t i = 0; i < cells.size(); ++i) w(i) = std::stoll(cells[i]);
     return a;
   }
-  if (name != "status") {
+  if (name != "status" && name != "warnings") {
     py::array_t<double> a(static_cast<py::ssize_t>(cells.size()));
     auto w = a.mutable_unchecked<1>();
     bool numeric = true;
@@ -96,6 +96,7 @@ py::dict counts_dict(const CampaignProgress& p) {
   d["ok"] = p.ok;
   d["diverged"] = p.diverged;
   d["invalid"] = p.invalid;
+  d["faulted"] = p.faulted;
   return d;
 }
 
@@ -183,7 +184,8 @@ void bind_campaign(py::module_& m) {
       m, "Campaign",
       "A campaign's runs table, one NumPy array per column of runs.csv (docs/campaigns.md): "
       "'run' (int64), the grid and vary keys (float64, or str where a value is not a number), "
-      "'status' (str: ok, diverged, invalid) and every metric (float64; NaN where runs.csv is "
+      "'status' (str: ok, faulted, diverged, invalid), 'warnings' (str: the kinds, ';'-joined) and "
+      "every metric (float64; NaN where runs.csv is "
       "empty: 'never', or an invalid run). The arrays are copies the Campaign owns.")
       .def_readonly("columns", &CampaignTable::columns, "the columns, in runs.csv's order")
       .def_readonly("table", &CampaignTable::table, "{column: ndarray}")
@@ -205,7 +207,7 @@ void bind_campaign(py::module_& m) {
       .def_readonly("complete", &CampaignTable::complete, "every run has a row")
       .def_property_readonly(
           "counts", [](const CampaignTable& t) { return counts_dict(t.counts); },
-          "{total, done, ok, diverged, invalid}")
+          "{total, done, ok, faulted, diverged, invalid}")
       .def_readonly("total_runs", &CampaignTable::total_runs, "runs of the whole campaign")
       .def_readonly("seed", &CampaignTable::seed, "the seed it ran with")
       .def_readonly("resumed", &CampaignTable::resumed, "rows found in runs.csv on resume")
@@ -238,7 +240,8 @@ void bind_campaign(py::module_& m) {
         "threads (0: one per core) with the GIL released. runs, seed: as --runs, --seed; set: "
         "overrides for every run; out: a directory to keep runs.csv and campaign.json in (as "
         "--out; resume and force as --resume, --force), else they are temporary. progress: "
-        "called with {total, done, ok, diverged, invalid} after each batch of rows. Ctrl-C or "
+        "called with {total, done, ok, faulted, diverged, invalid} after each batch of rows. "
+        "Ctrl-C or "
         "an exception in progress stops the campaign (completed runs stay in `out`) and "
         "raises. Returns a Campaign.");
 }

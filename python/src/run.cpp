@@ -76,11 +76,9 @@ void bind_run(py::module_& m) {
       "the whole record as a C-contiguous (rows, columns) view. Views keep the Result's memory "
       "alive; np.array(view) copies.")
       .def_property_readonly(
-          "status",
-          [](const RunResult_& r) {
-            return r.run->result.status == RunStatus::ok ? "ok" : "diverged";
-          },
-          "'ok' or 'diverged'")
+          "status", [](const RunResult_& r) { return run_status_name(r.run->result.status); },
+          "'ok', 'faulted' (the controller returned its safe command in more than 1 % of the "
+          "periods or in the last fifth) or 'diverged'")
       .def_property_readonly(
           "reason", [](const RunResult_& r) { return r.run->result.reason; },
           "why the run diverged ('' if it did not)")
@@ -95,7 +93,10 @@ void bind_run(py::module_& m) {
           "the Scenario that ran (a snapshot)")
       .def_property_readonly(
           "warnings", [](const RunResult_& r) { return r.run->warnings; },
-          "step-size warnings (as summary.json lists them)")
+          "step-size and fault warnings (as summary.json lists them)")
+      .def_property_readonly(
+          "warning_kinds", [](const RunResult_& r) { return r.run->warning_kinds; },
+          "the kind of each warning: 'step_size' or 'faults'")
       .def_property_readonly(
           "fault_periods", [](const RunResult_& r) { return r.run->result.fault_periods; },
           "periods in which the controller raised its fault flag")
@@ -174,7 +175,7 @@ void bind_run(py::module_& m) {
           "The text the CLI writes as summary.json for this run.")
       .def("__repr__", [](const RunResult_& r) {
         return "<coxswain.Result " + r.scenario.scenario->name + " " + r.run->controller + ": " +
-               (r.run->result.status == RunStatus::ok ? "ok" : "diverged") + ", " +
+               run_status_name(r.run->result.status) + ", " +
                std::to_string(r.run->recorder ? r.run->recorder->rows() : 0) + " rows>";
       });
 

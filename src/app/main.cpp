@@ -1,5 +1,6 @@
 // coxswain: the command-line tool. Thin: parses arguments, calls the library, maps outcomes to
-// exit codes (0 ok, 2 invalid input or usage, 3 simulation diverged, 4 output error).
+// exit codes (0 ok, 2 invalid input or usage, 3 simulation diverged, 4 output error, 5 the
+// controller faulted).
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -34,14 +35,44 @@ using namespace coxswain;
 
 namespace {
 
-constexpr int kOk = 0, kInvalid = 2, kDiverged = 3, kOutputError = 4;
+constexpr int kOk = 0, kInvalid = 2, kDiverged = 3, kOutputError = 4, kFaulted = 5;
+
+/// The exit code of a run's status (docs/reliability.md).
+int exit_code(RunStatus status) {
+  switch (status) {
+    case RunStatus::ok:
+      return kOk;
+    case RunStatus::faulted:
+      return kFaulted;
+    case RunStatus::diverged:
+      return kDiverged;
+  }
+  return kDiverged;
+}
+
+/// Warnings found after the run (those before it were printed when it started).
+void print_run_warnings(const RunArtifacts& run, const std::string& prefix = "") {
+  for (std::size_t i = 0; i < run.warnings.size(); ++i)
+    if (run.warning_kinds[i] != kWarningStepSize)
+      std::fprintf(stderr, "warning: %s%s\n", prefix.c_str(), run.warnings[i].c_str());
+}
 
 void print_summary(const Scenario& s, const RunArtifacts& run) {
+  const RunResult& r = run.result;
   std::printf("scenario   %s\ncontroller %s\nstatus     %s", s.name.c_str(), run.controller.c_str(),
-              run.result.status == RunStatus::ok ? "ok" : "diverged");
-  if (run.result.status == RunStatus::diverged)
-    std::printf(" at t = %.3f s (%s)", run.result.t_end, run.result.reason.c_str());
+              run_status_name(r.status));
+  if (r.status == RunStatus::diverged)
+    std::printf(" at t = %.3f s (%s)", r.t_end, r.reason.c_str());
+  // A run in which the controller faulted is never a plain "ok".
+  if (r.fault_periods > 0)
+    std::printf(
+        "%s: safe command in %ld of %ld periods, the first at t = %.3f s, %ld in the last "
+        "%.0f %%",
+        r.status == RunStatus::ok ? ", with faults" : "", r.fault_periods, r.periods,
+        r.first_fault_t, r.fault_periods_tail, 100.0 * kFaultedTail);
   std::printf("\n");
+  if (!run.warnings.empty())
+    std::printf("warnings   %zu (stderr, summary.json)\n", run.warnings.size());
   for (const auto& [name, v] : metric_list(run.result.metrics)) {
     if (std::isnan(v))
       std::printf("  %-26s never\n", name.c_str());
@@ -207,10 +238,12 @@ class ProgressBar {
     std::string bar(static_cast<std::size_t>(fill), '#');
     bar.append(static_cast<std::size_t>(kWidth - fill), '.');
     std::fprintf(
-        stderr, "\r[%s] %llu/%llu %3.0f%%  %.1f runs/s  ETA %s  diverged %llu  invalid %llu ",
+        stderr,
+        "\r[%s] %llu/%llu %3.0f%%  %.1f runs/s  ETA %s  faulted %llu  diverged %llu  invalid %llu ",
         bar.c_str(), static_cast<unsigned long long>(p.done),
         static_cast<unsigned long long>(p.total), 100.0 * frac, rate, clock_text(eta).c_str(),
-        static_cast<unsigned long long>(p.diverged), static_cast<unsigned long long>(p.invalid));
+        static_cast<unsigned long long>(p.faulted), static_cast<unsigned long long>(p.diverged),
+        static_cast<unsigned long long>(p.invalid));
     std::fflush(stderr);
   }
   void finish() {
@@ -222,6 +255,19 @@ class ProgressBar {
   bool on_, drawn_ = false;
   Clock::time_point start_, last_;
 };
+
+/// The first failed runs of a campaign.
+void print_failures(const CampaignResult& r) {
+  const std::uint64_t failed = r.counts.faulted + r.counts.diverged + r.counts.invalid;
+  if (r.failures.empty()) return;
+  std::fprintf(stderr, "failed runs (%llu%s):\n", static_cast<unsigned long long>(failed),
+               failed > r.failures.size() ? ", the first listed" : "");
+  for (const auto& f : r.failures) {
+    std::string first_line = f.message.substr(0, f.message.find('\n'));
+    std::fprintf(stderr, "  run %llu %s: %s\n", static_cast<unsigned long long>(f.index),
+                 f.status.c_str(), first_line.c_str());
+  }
+}
 
 struct CampaignArgs {
   std::string scenario, out_dir;
@@ -263,15 +309,26 @@ int run_campaign_command([[maybe_unused]] int argc, [[maybe_unused]] char** argv
                   static_cast<unsigned long long>(p.grid_points), p.grid_points == 1 ? "" : "s",
                   static_cast<unsigned long long>(p.runs_per_point),
                   static_cast<unsigned long long>(p.seed));
-      std::printf("runs       %llu done (%llu resumed): ok %llu, diverged %llu, invalid %llu\n",
-                  static_cast<unsigned long long>(r.counts.done),
-                  static_cast<unsigned long long>(r.resumed),
-                  static_cast<unsigned long long>(r.counts.ok),
-                  static_cast<unsigned long long>(r.counts.diverged),
-                  static_cast<unsigned long long>(r.counts.invalid));
+      std::printf(
+          "runs       %llu done (%llu resumed): ok %llu, faulted %llu, diverged %llu, invalid "
+          "%llu\n",
+          static_cast<unsigned long long>(r.counts.done),
+          static_cast<unsigned long long>(r.resumed), static_cast<unsigned long long>(r.counts.ok),
+          static_cast<unsigned long long>(r.counts.faulted),
+          static_cast<unsigned long long>(r.counts.diverged),
+          static_cast<unsigned long long>(r.counts.invalid));
+      if (!r.warned.empty()) {
+        std::printf("warnings  ");
+        for (std::size_t i = 0; i < r.warned.size(); ++i)
+          std::printf("%s %s in %llu run%s", i ? "," : "", r.warned[i].first.c_str(),
+                      static_cast<unsigned long long>(r.warned[i].second),
+                      r.warned[i].second == 1 ? "" : "s");
+        std::printf("\n");
+      }
       std::printf("written    %s/runs.csv, %s/campaign.json\n", opt.out_dir.c_str(),
                   opt.out_dir.c_str());
       for (const auto& m : r.messages) std::fprintf(stderr, "invalid %s\n", m.c_str());
+      print_failures(r);
       if (!r.complete)
         std::fprintf(stderr, "stopped: %llu of %llu runs done; complete them with --resume\n",
                      static_cast<unsigned long long>(r.counts.done),
@@ -279,7 +336,8 @@ int run_campaign_command([[maybe_unused]] int argc, [[maybe_unused]] char** argv
     }
     if (!r.complete) return g_signal ? 128 + g_signal : 1;
     if (r.counts.invalid) return kInvalid;
-    return r.counts.diverged ? kDiverged : kOk;
+    if (r.counts.diverged) return kDiverged;
+    return r.counts.faulted ? kFaulted : kOk;
   } catch (...) {
     bar.finish();
     return report(std::current_exception(), primary);
@@ -367,7 +425,6 @@ int main(int argc, char** argv) {
   campaign->add_flag("--quiet", ca.quiet, "no progress bar");
   campaign->add_flag("--force", ca.force,
                      "overwrite earlier results in --out; allow a grid above the cap");
-
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -412,8 +469,9 @@ int main(int argc, char** argv) {
       print_warnings(s, controller);
       if (!out_dir.empty()) prepare_output_dir(out_dir, {"timeseries.csv", "summary.json"}, force);
       const RunArtifacts r = run_scenario(s, controller, out_dir);
+      print_run_warnings(r);
       print_summary(s, r);
-      return r.result.status == RunStatus::ok ? kOk : kDiverged;
+      return exit_code(r.result.status);
     }
     if (*compare) {
       const Scenario s = load(compare_scenario_opt, "compare", true);
@@ -428,10 +486,14 @@ int main(int argc, char** argv) {
       for (const auto& t : types) print_warnings(s, t, t + ": ");
       if (!out_dir.empty()) prepare_output_dir(out_dir, {"compare.json", "compare.md"}, force);
       const CompareResult c = compare_controllers(s, types, out_dir);
+      for (const auto& r : c.runs) print_run_warnings(r, r.controller + ": ");
       std::printf("%s", c.markdown.c_str());
-      bool diverged = false;
-      for (const auto& r : c.runs) diverged = diverged || r.result.status != RunStatus::ok;
-      return diverged ? kDiverged : kOk;
+      bool diverged = false, faulted = false;
+      for (const auto& r : c.runs) {
+        diverged = diverged || r.result.status == RunStatus::diverged;
+        faulted = faulted || r.result.status == RunStatus::faulted;
+      }
+      return diverged ? kDiverged : (faulted ? kFaulted : kOk);
     }
     if (*reproduce) {
       ReproduceOptions opt;

@@ -107,7 +107,7 @@ ReproduceResult reproduce_paper(const ReproduceOptions& opt) {
       res.all_ok = res.all_ok && run.result.status == RunStatus::ok;
       m[ctrl] = run.result.metrics;
       ordered_json jm;
-      jm["status"] = run.result.status == RunStatus::ok ? "ok" : "diverged";
+      jm["status"] = run_status_name(run.result.status);
       for (const auto& [name, v] : metric_list(run.result.metrics)) jm[name] = num(v);
       jc[ctrl] = jm;
     }

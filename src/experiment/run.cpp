@@ -1,5 +1,6 @@
 #include "coxswain/experiment/run.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -130,12 +131,27 @@ std::vector<std::string> step_size_warnings(const Scenario& s, const std::string
   return w;
 }
 
+std::string fault_warning(const RunResult& r) {
+  if (r.fault_periods == 0) return "";
+  char b[320];
+  std::snprintf(
+      b, sizeof b,
+      "the controller returned its safe command (a non-finite measurement or output) "
+      "in %ld of %ld periods (%.3g %%), the first at t = %.4g s, %ld of them in the "
+      "last %.0f %% of the run",
+      r.fault_periods, r.periods,
+      100.0 * static_cast<double>(r.fault_periods) / static_cast<double>(std::max(1L, r.periods)),
+      r.first_fault_t, r.fault_periods_tail, 100.0 * kFaultedTail);
+  return b;
+}
+
 RunArtifacts run_scenario(const Scenario& s, const std::string& controller_type,
                           const std::string& out_dir) {
   RunArtifacts run;
   std::unique_ptr<Controller> controller = make_controller(s, controller_type);
   run.controller = controller->type();
   run.warnings = step_size_warnings(s, run.controller);
+  run.warning_kinds.assign(run.warnings.size(), kWarningStepSize);
   std::unique_ptr<RunMonitor> monitor = s.output.lyapunov ? make_monitor(*controller) : nullptr;
   const auto columns = record_columns(*controller, monitor.get(), &s.loop);
   const bool stream = s.output.stream && !out_dir.empty();
@@ -162,6 +178,10 @@ RunArtifacts run_scenario(const Scenario& s, const std::string& controller_type,
   run.recorder = std::make_unique<Recorder>(
       columns, stream ? s.output.stream_chunk_rows : record_capacity(s.loop), sink.get());
   run.result = simulate(s.loop, s.truth, s.initial, *controller, run.recorder.get(), monitor.get());
+  if (std::string w = fault_warning(run.result); !w.empty()) {
+    run.warnings.push_back(std::move(w));
+    run.warning_kinds.emplace_back(kWarningFaults);
+  }
   if (!out_dir.empty()) {
     if (!stream) {
       csv_file = std::make_unique<AtomicFile>(csv_path);
@@ -188,7 +208,7 @@ RunArtifacts run_scenario(const Scenario& s, const std::string& controller_type,
 std::string summary_json(const Scenario& s, const RunArtifacts& run) {
   ordered_json j;
   const RunResult& r = run.result;
-  j["status"] = r.status == RunStatus::ok ? "ok" : "diverged";
+  j["status"] = run_status_name(r.status);
   j["scenario"] = s.name;
   j["scenario_file"] = s.file;
   j["controller"] = run.controller;
@@ -215,6 +235,11 @@ std::string summary_json(const Scenario& s, const RunArtifacts& run) {
   j["vessel_preset"] = s.vessel_preset;
   j["disturbance_preset"] = s.disturbance_preset;
   j["fault_periods"] = r.fault_periods;
+  j["faults"] = {
+      {"periods", r.fault_periods},
+      {"of_periods", r.periods},
+      {"first_t", r.fault_periods ? ordered_json(r.first_fault_t) : ordered_json(nullptr)},
+      {"in_last_fifth", r.fault_periods_tail}};
   j["metrics"] = metrics_json(r.metrics);
   if (r.monitor) {
     const MonitorSummary& m = *r.monitor;
@@ -274,6 +299,7 @@ std::string summary_json(const Scenario& s, const RunArtifacts& run) {
   }
   j["recorded_rows"] = run.recorder ? run.recorder->total_rows() : 0;
   j["warnings"] = run.warnings;
+  j["warning_kinds"] = run.warning_kinds;
   // Names and paths come from the user and need not be UTF-8 (a Latin-1 scenario name, a file
   // name with any bytes): replace invalid bytes by U+FFFD instead of throwing after the run.
   return j.dump(2, ' ', false, ordered_json::error_handler_t::replace);
@@ -296,8 +322,7 @@ CompareResult compare_controllers(const Scenario& s, const std::vector<std::stri
   md << "\n|---|";
   for (std::size_t i = 0; i < out.runs.size(); ++i) md << "---:|";
   md << "\n| status |";
-  for (const auto& r : out.runs)
-    md << " " << (r.result.status == RunStatus::ok ? "ok" : "diverged") << " |";
+  for (const auto& r : out.runs) md << " " << run_status_name(r.result.status) << " |";
   md << "\n";
   const auto names = metric_list(Metrics{});
   for (std::size_t k = 0; k < names.size(); ++k) {
@@ -318,7 +343,7 @@ CompareResult compare_controllers(const Scenario& s, const std::vector<std::stri
   j["scenario"] = s.name;
   j["controllers"] = types;
   for (const auto& r : out.runs) {
-    j["results"][r.controller] = {{"status", r.result.status == RunStatus::ok ? "ok" : "diverged"},
+    j["results"][r.controller] = {{"status", run_status_name(r.result.status)},
                                   {"metrics", metrics_json(r.result.metrics)}};
   }
   out.json = j.dump(2, ' ', false, ordered_json::error_handler_t::replace);

@@ -8,6 +8,18 @@
 
 namespace coxswain {
 
+const char* run_status_name(RunStatus status) {
+  switch (status) {
+    case RunStatus::ok:
+      return "ok";
+    case RunStatus::diverged:
+      return "diverged";
+    case RunStatus::faulted:
+      return "faulted";
+  }
+  return "?";
+}
+
 long LoopConfig::periods() const {
   return std::lround(duration / control_period);
 }
@@ -114,7 +126,13 @@ bool ClosedLoop::step() {
   }
   metrics_.add(t, x_e, y_e, cmd, applied);
   if (progress_) progress_->add(t, s.x, s.y);
-  result_.fault_periods += controller_.fault();
+  if (controller_.fault()) [[unlikely]] {
+    if (result_.fault_periods == 0) result_.first_fault_t = t;
+    ++result_.fault_periods;
+    // The last fifth of the n_ + 1 periods k = 0..n_ (kFaultedTail).
+    if (static_cast<double>(k_) >= (1.0 - kFaultedTail) * static_cast<double>(n_ + 1))
+      ++result_.fault_periods_tail;
+  }
   double v_mon = 0.0;
   if (monitor_) {
     v_mon = monitor_->evaluate(t, s, controller_, truth_);
@@ -178,6 +196,7 @@ bool ClosedLoop::step() {
   }
   result_.t_end = t;
   result_.final_state = s;
+  result_.periods = k_ + 1;
   if (k_ == n_) {
     done_ = true;
     return false;
@@ -214,6 +233,11 @@ bool ClosedLoop::step() {
 RunResult ClosedLoop::finish() {
   if (recorder_) recorder_->flush();
   result_.metrics = metrics_.result();
+  // Faulted: the run ended, but the controller did not control it (RunStatus).
+  if (result_.status == RunStatus::ok &&
+      (result_.fault_periods_tail > 0 || static_cast<double>(result_.fault_periods) >
+                                             kFaultedShare * static_cast<double>(result_.periods)))
+    result_.status = RunStatus::faulted;
   if (monitor_) result_.monitor = mon_;
   if (sensors_.enabled()) result_.sensors = sensors_.stats();
   if (progress_) {

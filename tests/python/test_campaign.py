@@ -71,7 +71,7 @@ def test_one_thread_gives_the_table_of_two(table, scenario_file):
 
 def test_summary_and_counts(table):
     assert table.complete and table.counts == {"total": 8, "done": 8, "ok": 8, "diverged": 0,
-                                               "invalid": 0}
+                                               "invalid": 0, "faulted": 0}
     assert table.seed == table.summary["seed"] == 7 and table.out == ""
     stats = table.summary["metrics"]["iea_ye"]  # campaign.json's statistics, of these very rows
     assert stats["n"] == 8 and stats["min"] == table["iea_ye"].min()

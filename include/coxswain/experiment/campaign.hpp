@@ -49,7 +49,8 @@ struct CampaignPlan {
   std::uint64_t runs_per_point = 1;  // Monte Carlo runs at each grid point
   std::uint64_t grid_points = 1;     // product of the grid list sizes (1 without a grid)
   std::uint64_t total_runs = 1;      // grid_points * runs_per_point
-  std::vector<std::string> columns;  // runs.csv header: run, grid keys, vary keys, status, metrics
+  std::vector<std::string> columns;  // runs.csv header: run, grid keys, vary keys, status,
+                                     // metrics, fault_periods, warnings
 };
 
 /// The values of one run, in column order (grid keys, then vary keys).
@@ -68,6 +69,7 @@ struct CampaignProgress {
   std::uint64_t done_now = 0;  // rows completed by this invocation
   std::uint64_t todo_now = 0;  // rows this invocation set out to complete
   std::uint64_t ok = 0, diverged = 0, invalid = 0;
+  std::uint64_t faulted = 0;
 };
 
 struct CampaignOptions {
@@ -92,14 +94,26 @@ struct CampaignOptions {
   CampaignTransport* transport = nullptr;
 };
 
+/// A run that did not end ok (diverged, faulted or invalid), as campaign.json lists it.
+struct CampaignFailure {
+  std::uint64_t index = 0;
+  std::string status;   // status_name()
+  std::string message;  // the reason, fault_warning() or the loader's messages (recomputed)
+};
+
+/// How many failed runs campaign.json's `failures` lists (the first ones, in run order).
+inline constexpr std::size_t kCampaignFailuresListed = 10;
+
 struct CampaignResult {
   CampaignPlan plan;
-  CampaignProgress counts;            // final counts
-  std::uint64_t resumed = 0;          // rows found in runs.csv on --resume
-  bool complete = false;              // every run has a row
-  bool primary = true;                // this process wrote the outputs (rank 0)
-  std::string json;                   // campaign.json text
-  std::vector<std::string> messages;  // first messages of invalid runs
+  CampaignProgress counts;                // final counts
+  std::uint64_t resumed = 0;              // rows found in runs.csv on --resume
+  bool complete = false;                  // every run has a row
+  bool primary = true;                    // this process wrote the outputs (rank 0)
+  std::string json;                       // campaign.json text
+  std::vector<std::string> messages;      // first messages of invalid runs
+  std::vector<CampaignFailure> failures;  // the first failed runs (kCampaignFailuresListed)
+  std::vector<std::pair<std::string, std::uint64_t>> warned;  // (warning kind, runs with it)
 };
 
 /// Reads and validates a campaign: the scenario (with --set), its `campaign` section, and every

@@ -34,9 +34,12 @@ enum class EvaluationStatus : std::uint8_t {
   diverged,  // stopped early (message: the reason); its metrics are those up to the divergence
   invalid,   // refused by the loader or the controller (message: every located problem)
   not_run,   // cancelled before it started
+  faulted,   // ran to its duration, but the controller returned its safe command in more than
+             // kFaultedShare of the periods or in the last fifth (RunStatus::faulted; message:
+             // fault_warning()); its metrics are those of the run
 };
 
-/// "ok", "diverged", "invalid", "not_run".
+/// "ok", "diverged", "invalid", "not_run", "faulted".
 const char* status_name(EvaluationStatus status);
 
 /// The names of the metrics, in the order of metric_list(): the metric columns of runs.csv and
@@ -46,12 +49,17 @@ const std::vector<std::string>& metric_names();
 /// The outcome of one variant.
 struct EvaluationRow {
   EvaluationStatus status = EvaluationStatus::not_run;
-  std::string message;                // invalid: the loader's messages; diverged: the reason
-  std::vector<double> metrics;        // ok and diverged: one per metric_names(), NaN where a
-                                      // metric never happened (a settling time); else empty
-  std::uint64_t fault_periods = 0;    // periods where the controller returned its safe command
-  std::vector<std::string> warnings;  // step_size_warnings() of the scenario and controller
-  std::string controller;             // the controller type that ran (ok and diverged)
+  std::string message;                     // invalid: the loader's messages; diverged: the reason;
+                                           // faulted: fault_warning()
+  std::vector<double> metrics;             // ok, faulted and diverged: one per metric_names(), NaN
+                                           // where a metric never happened (a settling time); else
+                                           // empty
+  std::uint64_t fault_periods = 0;         // periods where the controller returned its safe command
+  std::vector<std::string> warnings;       // step_size_warnings() of the scenario and controller,
+                                           // then fault_warning() when it faulted at all
+  std::string controller;                  // the controller type that ran (ok, faulted, diverged)
+  std::vector<std::string> warning_kinds;  // one per warning: kWarningStepSize, kWarningFaults
+  double first_fault_t = 0.0;              // time of the first fault period (fault_periods > 0)
 
   /// The metric called `name` (NaN if this row has no value for it). Throws
   /// std::invalid_argument when no metric has that name.
@@ -62,6 +70,7 @@ struct EvaluationRow {
 struct EvaluationProgress {
   std::uint64_t total = 0, done = 0;
   std::uint64_t ok = 0, diverged = 0, invalid = 0;
+  std::uint64_t faulted = 0;
 };
 
 struct EvaluationOptions {

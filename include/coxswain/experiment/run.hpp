@@ -12,15 +12,27 @@ namespace coxswain {
 struct RunArtifacts {
   std::string controller;  // type that ran
   RunResult result;
-  std::unique_ptr<Recorder> recorder;  // in-memory record (empty when streamed to disk)
-  std::vector<std::string> warnings;   // e.g. step size too large for a chosen bandwidth
+  std::unique_ptr<Recorder> recorder;      // in-memory record (empty when streamed to disk)
+  std::vector<std::string> warnings;       // e.g. step size too large for a chosen bandwidth
+  std::vector<std::string> warning_kinds;  // one per warning: kWarningStepSize, kWarningFaults
 };
+
+/// The kinds of warnings (summary.json `warning_kinds`, runs.csv `warnings`, campaign.json
+/// `warnings`; docs/reliability.md, "Warnings").
+inline constexpr const char* kWarningStepSize = "step_size";  // step_size_warnings(), before a run
+inline constexpr const char* kWarningFaults = "faults";       // fault_warning(), after it
+
+/// The warning of a run in which the controller returned its safe command in some period: how
+/// many periods, the share, the time of the first and the count in the last fifth ("" when it
+/// never did). It is the message of a faulted run.
+std::string fault_warning(const RunResult& r);
 
 /// Runs `s` under `controller_type` (the scenario's own if empty). With `out_dir` not empty,
 /// writes out_dir/timeseries.csv and out_dir/summary.json (atomically; the directory must exist;
 /// summary.json last, so that when present it describes the CSV beside it). Fills `warnings`
-/// with step_size_warnings(). Throws ScenarioError when the in-memory record would exceed
-/// kMaxInMemoryRecordBytes, OutputError when a file cannot be written.
+/// with step_size_warnings() and, after the run, fault_warning(). Throws ScenarioError when the
+/// in-memory record would exceed kMaxInMemoryRecordBytes, OutputError when a file cannot be
+/// written.
 RunArtifacts run_scenario(const Scenario& s, const std::string& controller_type = "",
                           const std::string& out_dir = "");
 

@@ -47,7 +47,19 @@ class RunMonitor {
                           const PlantTruth& plant) = 0;
 };
 
-enum class RunStatus { ok, diverged };
+/// ok: ran to its duration. faulted: ran to its duration, but the controller returned its safe
+/// command (fault flag raised) in more than kFaultedShare of the periods, or in any period of the
+/// last fifth of the run (kFaultedTail): it did not control the vessel (docs/reliability.md).
+/// diverged: stopped early (state or tracking error beyond the bounds); takes precedence.
+enum class RunStatus { ok, diverged, faulted };
+
+/// "ok", "diverged", "faulted".
+const char* run_status_name(RunStatus status);
+
+/// A run with more fault periods than this share of its periods is faulted.
+inline constexpr double kFaultedShare = 0.01;
+/// A run with a fault in the last kFaultedTail of its periods is faulted.
+inline constexpr double kFaultedTail = 0.2;
 
 struct MonitorSummary {
   double initial = 0.0, max = 0.0, final = 0.0, max_last_half = 0.0;
@@ -61,7 +73,10 @@ struct RunResult {
   VesselState final_state;     // last state inside the bounds
   VesselState diverged_state;  // the first state outside them (when diverged)
   Metrics metrics;
-  long fault_periods = 0;  // periods in which the controller raised its fault flag
+  long fault_periods = 0;       // periods in which the controller raised its fault flag
+  long fault_periods_tail = 0;  // of those, periods in the last kFaultedTail of the run
+  double first_fault_t = 0.0;   // time of the first (s); meaningful when fault_periods > 0
+  long periods = 0;             // control periods completed
   std::optional<MonitorSummary> monitor;
   std::optional<SensorStats> sensors;    // when the sensor model was on
   std::vector<WaypointVisit> waypoints;  // waypoint paths: when each waypoint was reached

@@ -81,6 +81,7 @@ CampaignResult run_campaign(const CampaignOptions& opt) {
   Pack p;
   p.put(result.counts.done).put(result.counts.ok).put(result.counts.diverged);
   p.put(result.counts.invalid).put(result.resumed).put(result.complete ? 1 : 0).put(result.json);
+  p.put(result.counts.faulted);
   t->broadcast(p.data());
   Unpack u(p.data());
   result.counts.total = plan.total_runs;
@@ -91,6 +92,7 @@ CampaignResult run_campaign(const CampaignOptions& opt) {
   result.resumed = u.u64();
   result.complete = u.u64() != 0;
   result.json = u.str();
+  result.counts.faulted = u.u64();
   t->set_consistent(true);
   drain(*t);
   return result;

@@ -48,6 +48,9 @@ void pack_row(Pack& p, const EvaluationRow& row) {
   p.put(row.fault_periods).put(static_cast<std::uint64_t>(row.warnings.size()));
   for (const auto& w : row.warnings) p.put(w);
   p.put(row.controller);
+  p.put(static_cast<std::uint64_t>(row.warning_kinds.size()));
+  for (const auto& k : row.warning_kinds) p.put(k);
+  p.put(std::bit_cast<std::uint64_t>(row.first_fault_t));
 }
 
 EvaluationRow unpack_row(Unpack& u) {
@@ -60,6 +63,9 @@ EvaluationRow unpack_row(Unpack& u) {
   row.warnings.resize(u.u64());
   for (auto& w : row.warnings) w = u.str();
   row.controller = u.str();
+  row.warning_kinds.resize(u.u64());
+  for (auto& k : row.warning_kinds) k = u.str();
+  row.first_fault_t = std::bit_cast<double>(u.u64());
   return row;
 }
 

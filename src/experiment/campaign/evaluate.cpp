@@ -23,6 +23,8 @@ const char* status_name(EvaluationStatus status) {
       return "invalid";
     case EvaluationStatus::not_run:
       return "not_run";
+    case EvaluationStatus::faulted:
+      return "faulted";
   }
   return "?";
 }
@@ -61,10 +63,28 @@ EvaluationRow evaluate_text(const std::string& text, const std::string& source,
     const std::unique_ptr<Controller> c = make_controller(s, controller);
     row.controller = c->type();
     row.warnings = step_size_warnings(s, row.controller);
+    row.warning_kinds.assign(row.warnings.size(), kWarningStepSize);
     const RunResult r = simulate(s.loop, s.truth, s.initial, *c, nullptr, nullptr);
-    row.status = r.status == RunStatus::ok ? EvaluationStatus::ok : EvaluationStatus::diverged;
-    if (r.status != RunStatus::ok) row.message = r.reason;
+    const std::string faults = fault_warning(r);
+    if (!faults.empty()) {
+      row.warnings.push_back(faults);
+      row.warning_kinds.emplace_back(kWarningFaults);
+    }
+    switch (r.status) {
+      case RunStatus::ok:
+        row.status = EvaluationStatus::ok;
+        break;
+      case RunStatus::faulted:
+        row.status = EvaluationStatus::faulted;
+        row.message = faults;
+        break;
+      case RunStatus::diverged:
+        row.status = EvaluationStatus::diverged;
+        row.message = r.reason;
+        break;
+    }
     row.fault_periods = r.fault_periods;
+    row.first_fault_t = r.first_fault_t;
     const auto metrics = metric_list(r.metrics);
     row.metrics.reserve(metrics.size());
     for (const auto& [name, value] : metrics) row.metrics.push_back(value);
@@ -134,6 +154,7 @@ class Collect final : public detail::RowSink {
     if (row.status == EvaluationStatus::ok) ++p_.ok;
     if (row.status == EvaluationStatus::diverged) ++p_.diverged;
     if (row.status == EvaluationStatus::invalid) ++p_.invalid;
+    if (row.status == EvaluationStatus::faulted) ++p_.faulted;
     rows_[position] = std::move(row);
     dirty_ = true;
   }

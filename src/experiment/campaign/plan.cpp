@@ -247,6 +247,7 @@ CampaignPlan plan_from_text(const CampaignOptions& opt, ScenarioText st) {
   for (const auto& v : plan.vary) plan.columns.push_back(v.key);
   plan.columns.push_back("status");
   for (const auto& m : metric_names()) plan.columns.push_back(m);
+  plan.columns.insert(plan.columns.end(), {"fault_periods", "warnings"});
   if (!issues.empty() || !base_ok) throw ScenarioError(std::move(issues));
   probe_axes(plan, sec, issues);
   if (!issues.empty()) throw ScenarioError(std::move(issues));

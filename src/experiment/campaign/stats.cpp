@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <map>
 
 #include "csv.hpp"
 #include "plan.hpp"
@@ -55,13 +56,31 @@ double percentile(const std::vector<double>& sorted, double p) {
 }  // namespace
 
 Stats::Stats(const CampaignPlan& plan)
-    : values(metric_names().size()), status_col(1 + plan.grid.size() + plan.vary.size()) {}
+    : values(metric_names().size()),
+      status_col(1 + plan.grid.size() + plan.vary.size()),
+      warnings_col(plan.columns.size() - 1) {}
 
 void Stats::add(const std::string& line) {
   split_csv(line, fields);
-  if (fields.size() <= status_col) return;
+  if (fields.size() <= warnings_col) return;
   ++rows;
   const std::string& st = fields[status_col];
+  std::uint64_t idx = 0;
+  if (st != "ok" && failures.size() < kCampaignFailuresListed && parse_u64(fields[0], idx))
+    failures.emplace_back(idx, st);
+  // The warnings field: kinds joined by ';', each once (store.hpp, warning_kinds_field()).
+  const std::string& w = fields[warnings_col];
+  for (std::size_t b = 0; b < w.size();) {
+    const std::size_t e = std::min(w.find(';', b), w.size());
+    const std::string kind = w.substr(b, e - b);
+    auto it =
+        std::find_if(warned.begin(), warned.end(), [&](const auto& k) { return k.first == kind; });
+    if (it == warned.end())
+      warned.emplace_back(kind, 1);
+    else
+      ++it->second;
+    b = e + 1;
+  }
   if (st == "ok") {
     ++ok;
     for (std::size_t m = 0; m < values.size() && status_col + 1 + m < fields.size(); ++m) {
@@ -73,9 +92,10 @@ void Stats::add(const std::string& line) {
     }
   } else if (st == "diverged") {
     ++diverged;
+  } else if (st == "faulted") {
+    ++faulted;
   } else {
     ++invalid;
-    std::uint64_t idx = 0;
     if (invalid_runs.size() < kInvalidExamples && parse_u64(fields[0], idx))
       invalid_runs.push_back(idx);
   }
@@ -91,7 +111,7 @@ ordered_json spec_json(const CampaignPlan& plan) {
 }
 
 std::string campaign_json(const CampaignPlan& plan, Stats& st, bool complete,
-                          std::vector<std::string>& messages) {
+                          CampaignResult& result) {
   ordered_json j;
   j["scenario"] = plan.name;
   j["scenario_file"] = plan.source;
@@ -104,6 +124,11 @@ std::string campaign_json(const CampaignPlan& plan, Stats& st, bool complete,
   j["ok"] = st.ok;
   j["diverged"] = st.diverged;
   j["invalid"] = st.invalid;
+  j["faulted"] = st.faulted;
+  ordered_json warned = ordered_json::object();
+  for (const auto& [kind, n] : st.warned) warned[kind] = n;
+  j["warnings"] = warned;  // runs with at least one warning of each kind
+  result.warned = st.warned;
   const ordered_json spec = spec_json(plan);
   j["grid"] = spec["grid"];
   j["vary"] = spec["vary"];
@@ -132,13 +157,26 @@ std::string campaign_json(const CampaignPlan& plan, Stats& st, bool complete,
     metrics[metric_names()[m]] = s;
   }
   j["metrics"] = metrics;
+  // The messages are not in runs.csv: recomputed, each run once.
+  std::map<std::uint64_t, std::string> message_of;
+  const auto message = [&](std::uint64_t idx) -> const std::string& {
+    auto it = message_of.find(idx);
+    if (it == message_of.end()) it = message_of.emplace(idx, evaluate_run(plan, idx).message).first;
+    return it->second;
+  };
   ordered_json inv = ordered_json::array();
   for (const std::uint64_t idx : st.invalid_runs) {
-    const std::string msg = evaluate_run(plan, idx).message;
-    messages.push_back("run " + std::to_string(idx) + ": " + msg);
+    const std::string& msg = message(idx);
+    result.messages.push_back("run " + std::to_string(idx) + ": " + msg);
     inv.push_back({{"run", idx}, {"message", msg}});
   }
   j["invalid_examples"] = inv;
+  ordered_json failures = ordered_json::array();
+  for (const auto& [idx, status] : st.failures) {
+    result.failures.push_back({idx, status, message(idx)});
+    failures.push_back({{"run", idx}, {"status", status}, {"message", message(idx)}});
+  }
+  j["failures"] = failures;
   return j.dump(2, ' ', false, ordered_json::error_handler_t::replace) + "\n";
 }
 

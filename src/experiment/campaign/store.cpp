@@ -85,9 +85,11 @@ Existing scan_runs(const CampaignPlan& plan, const std::string& path) {
       ++ex.diverged;
     else if (st == "invalid")
       ++ex.invalid;
+    else if (st == "faulted")
+      ++ex.faulted;
     else
-      throw ScenarioError(
-          {runs_issue(path, line_no, "status '" + st + "' is not ok, diverged or invalid")});
+      throw ScenarioError({runs_issue(
+          path, line_no, "status '" + st + "' is not ok, faulted, diverged or invalid")});
     if (ex.rows == 0) first_index = idx, first_line = line;
     if (ex.rows > 0 && idx < ex.last_index) ex.sorted = false;
     ex.last_index = std::max(ex.last_index, idx);
@@ -127,15 +129,13 @@ Existing scan_runs(const CampaignPlan& plan, const std::string& path) {
   return ex;
 }
 
-/// Checks that out_dir holds this very campaign.
-void check_lock(const CampaignPlan& plan, const std::string& dir) {
+}  // namespace
+
+nlohmann::ordered_json read_lock(const std::string& dir, const std::string& damaged,
+                                 const std::string& missing) {
   const std::string path = (fs::path(dir) / kLockJson).string();
   std::error_code ec;
-  if (!fs::exists(path, ec))
-    throw ScenarioError({{dir, 0, 0, "",
-                          "holds no campaign to resume (no " + std::string(kLockJson) +
-                              "); run without --resume to start one"}});
-  const std::string damaged = "; start the campaign again without --resume (and with --force)";
+  if (!fs::exists(path, ec)) throw ScenarioError({{dir, 0, 0, "", missing}});
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;
   const bool file = fs::is_regular_file(path, ec) && in;
@@ -143,7 +143,6 @@ void check_lock(const CampaignPlan& plan, const std::string& dir) {
   if (!file || in.bad())
     throw ScenarioError({{path, 0, 0, "", "cannot be read as the campaign's lock file" + damaged}});
   ordered_json stored;
-  const ordered_json now = ordered_json::parse(lock_json(plan));
   try {
     stored = ordered_json::parse(text.str());
   } catch (const nlohmann::json::parse_error& e) {
@@ -163,6 +162,17 @@ void check_lock(const CampaignPlan& plan, const std::string& dir) {
     throw ScenarioError({{path, 1, 1, "",
                           "found a JSON " + std::string(stored.type_name()) +
                               ", expected a JSON object (the campaign's fingerprint)" + damaged}});
+  return stored;
+}
+
+void check_lock(const CampaignPlan& plan, const std::string& dir, const std::string& damaged,
+                const std::string& advice) {
+  const std::string path = (fs::path(dir) / kLockJson).string();
+  const ordered_json stored =
+      read_lock(dir, damaged,
+                "holds no campaign to resume (no " + std::string(kLockJson) +
+                    "); run without --resume to start one");
+  const ordered_json now = ordered_json::parse(lock_json(plan));
   std::vector<InputIssue> issues;
   for (const char* key : {"format", "scenario_hash", "overrides", "seed", "runs", "grid_points",
                           "runs_per_point", "grid", "vary", "columns"}) {
@@ -172,13 +182,14 @@ void check_lock(const CampaignPlan& plan, const std::string& dir) {
       if (what == "scenario_hash") what = "scenario_hash (the scenario text)";
       issues.push_back({path, 0, 0, key,
                         "the campaign in " + dir + " has " + found + ", this one " +
-                            now[key].dump() + " (" + what +
-                            " differs): not the same campaign; pass the same scenario and "
-                            "options, or start again without --resume (with --force)"});
+                            now[key].dump() + " (" + what + " differs): not the same campaign; " +
+                            advice});
     }
   }
   if (!issues.empty()) throw ScenarioError(std::move(issues));
 }
+
+namespace {
 
 void rewrite_sorted(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -267,7 +278,22 @@ std::string runs_line(const CampaignPlan& plan, std::uint64_t index, const Evalu
     line.push_back(',');
     if (!std::isnan(m)) line += format_double(m);
   }
+  line.push_back(',');
+  if (!row.metrics.empty()) line += std::to_string(row.fault_periods);
+  line.append(",").append(csv_field(warning_kinds_field(row.warning_kinds)));
   return line;
+}
+
+std::string warning_kinds_field(const std::vector<std::string>& kinds) {
+  std::vector<std::string> seen;
+  std::string out;
+  for (const auto& k : kinds) {
+    if (std::find(seen.begin(), seen.end(), k) != seen.end()) continue;
+    seen.push_back(k);
+    if (!out.empty()) out.push_back(';');
+    out += k;
+  }
+  return out;
 }
 
 RunsWriter::RunsWriter(const CampaignPlan& plan, const Todo& todo, RunsFile* file, Stats* memory,
@@ -289,6 +315,9 @@ void RunsWriter::deliver(std::uint64_t position, EvaluationRow& row) {
     case EvaluationStatus::diverged:
       ++p_.diverged;
       break;
+    case EvaluationStatus::faulted:
+      ++p_.faulted;
+      break;
     default:
       ++p_.invalid;
   }
@@ -308,7 +337,9 @@ Setup prepare(const CampaignPlan& plan, const CampaignOptions& opt) {
   if (s.dir.empty()) return s;
   const std::string runs = (fs::path(s.dir) / kRunsCsv).string();
   if (opt.resume) {
-    check_lock(plan, s.dir);
+    check_lock(plan, s.dir, "; start the campaign again without --resume (and with --force)",
+               "pass the same scenario and options, or start again without --resume (with "
+               "--force)");
     prepare_output_dir(s.dir, {}, true);  // writable?
     s.existing = scan_runs(plan, runs);
   } else {
@@ -327,7 +358,7 @@ Setup prepare(const CampaignPlan& plan, const CampaignOptions& opt) {
 void finish(const CampaignPlan& plan, Setup& s, Stats* memory, CampaignResult& result) {
   result.complete = result.counts.done == plan.total_runs;
   if (s.dir.empty()) {
-    result.json = campaign_json(plan, *memory, result.complete, result.messages);
+    result.json = campaign_json(plan, *memory, result.complete, result);
     return;
   }
   const std::string runs = (fs::path(s.dir) / kRunsCsv).string();
@@ -339,7 +370,7 @@ void finish(const CampaignPlan& plan, Setup& s, Stats* memory, CampaignResult& r
   std::string line;
   std::getline(in, line);  // header
   while (std::getline(in, line)) st.add(line);
-  result.json = campaign_json(plan, st, result.complete, result.messages);
+  result.json = campaign_json(plan, st, result.complete, result);
   write_file_atomic((fs::path(s.dir) / kCampaignJson).string(), result.json);
 }
 
@@ -351,6 +382,7 @@ CampaignProgress initial_progress(const CampaignPlan& plan, const Existing& ex,
   p.ok = ex.ok;
   p.diverged = ex.diverged;
   p.invalid = ex.invalid;
+  p.faulted = ex.faulted;
   p.todo_now = ex.todo.size();
   if (opt.stop_after) p.todo_now = std::min(p.todo_now, opt.stop_after);
   return p;

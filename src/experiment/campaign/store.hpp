@@ -31,7 +31,7 @@ struct Todo {
 
 /// What runs.csv held when the campaign started (nothing for a new one).
 struct Existing {
-  std::uint64_t rows = 0, ok = 0, diverged = 0, invalid = 0;
+  std::uint64_t rows = 0, ok = 0, diverged = 0, invalid = 0, faulted = 0;
   bool sorted = true;
   std::uint64_t last_index = 0;
   Todo todo;
@@ -39,6 +39,16 @@ struct Existing {
 
 /// campaign.lock.json of a plan.
 std::string lock_json(const CampaignPlan& plan);
+
+/// dir's campaign.lock.json as a JSON object. Throws ScenarioError with `missing` when there is
+/// none, and a located message ending in `damaged` when it cannot be read or parsed.
+nlohmann::ordered_json read_lock(const std::string& dir, const std::string& damaged,
+                                 const std::string& missing);
+
+/// Checks that dir holds this very campaign: every field of its lock equal to the plan's (each
+/// difference named, followed by `advice`). Throws ScenarioError.
+void check_lock(const CampaignPlan& plan, const std::string& dir, const std::string& damaged,
+                const std::string& advice);
 
 /// runs.csv being written: appended to, flushed after every batch.
 class RunsFile {
@@ -61,8 +71,13 @@ class RunsFile {
 };
 
 /// The runs.csv line of run `index` (without the newline): index, grid and vary values, status,
-/// the metrics in metric_names() order (empty where NaN; all empty for an invalid run).
+/// the metrics in metric_names() order (empty where NaN; all empty for an invalid run), the fault
+/// periods (empty for an invalid run) and the kinds of the run's warnings, each once, joined by
+/// ';' (warning_kinds_field()).
 std::string runs_line(const CampaignPlan& plan, std::uint64_t index, const EvaluationRow& row);
+
+/// The distinct kinds of `kinds`, in order of first appearance, joined by ';'.
+std::string warning_kinds_field(const std::vector<std::string>& kinds);
 
 /// The engine's sink of a campaign: each row, at its run index, into runs.csv (or into the
 /// statistics in memory), with the counts and the progress callback.
