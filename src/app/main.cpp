@@ -23,6 +23,7 @@
 
 #include "coxswain/experiment/campaign.hpp"
 #include "coxswain/experiment/output.hpp"
+#include "coxswain/experiment/replay.hpp"
 #include "coxswain/experiment/reproduce.hpp"
 #include "coxswain/experiment/run.hpp"
 #include "coxswain/scenario/parameter_docs.hpp"
@@ -88,6 +89,17 @@ void print_summary(const Scenario& s, const RunArtifacts& run) {
 void print_warnings(const Scenario& s, const std::string& type, const std::string& prefix = "") {
   for (const auto& w : step_size_warnings(s, type))
     std::fprintf(stderr, "warning: %s%s\n", prefix.c_str(), w.c_str());
+}
+
+/// `text` as one word for a POSIX shell: as is when it is safe, else in single quotes.
+std::string shell_quoted(const std::string& text) {
+  const bool safe = !text.empty() && text.find_first_not_of(
+                                         "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                         "0123456789_-./+=:,@%") == std::string::npos;
+  if (safe) return text;
+  std::string q = "'";
+  for (char c : text) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
 }
 
 /// Names `coxswain keys` prints a table for: every controller type, and the guidance section.
@@ -256,17 +268,57 @@ class ProgressBar {
   Clock::time_point start_, last_;
 };
 
-/// The first failed runs of a campaign.
-void print_failures(const CampaignResult& r) {
+/// The default --out of a replay: DIR/replay-INDEX.
+std::string replay_dir(const std::string& campaign_dir, std::uint64_t index) {
+  return (fs::path(campaign_dir) / ("replay-" + std::to_string(index))).string();
+}
+
+/// The first failed runs of a campaign, each with the command that replays it.
+void print_failures(const CampaignResult& r, const std::string& dir) {
   const std::uint64_t failed = r.counts.faulted + r.counts.diverged + r.counts.invalid;
   if (r.failures.empty()) return;
   std::fprintf(stderr, "failed runs (%llu%s):\n", static_cast<unsigned long long>(failed),
                failed > r.failures.size() ? ", the first listed" : "");
   for (const auto& f : r.failures) {
     std::string first_line = f.message.substr(0, f.message.find('\n'));
-    std::fprintf(stderr, "  run %llu %s: %s\n", static_cast<unsigned long long>(f.index),
-                 f.status.c_str(), first_line.c_str());
+    std::fprintf(stderr,
+                 "  run %llu %s: %s\n    replay: coxswain campaign %s --replay %llu --out %s\n",
+                 static_cast<unsigned long long>(f.index), f.status.c_str(), first_line.c_str(),
+                 shell_quoted(dir).c_str(), static_cast<unsigned long long>(f.index),
+                 shell_quoted(replay_dir(dir, f.index)).c_str());
   }
+}
+
+/// `coxswain campaign DIR --replay INDEX [--out RUNDIR] [--force]`.
+int run_replay_command(const std::string& dir, std::uint64_t index, const std::string& out,
+                       bool force) {
+  ReplayOptions o;
+  o.campaign_dir = dir;
+  o.index = index;
+  o.out_dir = out.empty() ? replay_dir(dir, index) : out;
+  o.force = force;
+  const ReplayResult r = replay_campaign_run(o);
+  std::printf("replay     run %llu of %s\n", static_cast<unsigned long long>(index), dir.c_str());
+  for (std::size_t k = 0; k < r.values.values.size(); ++k)
+    std::printf("  %-26s %s\n", r.plan.columns[1 + k].c_str(), r.values.values[k].c_str());
+  for (std::size_t i = 0; i < r.run.warnings.size(); ++i)
+    std::fprintf(stderr, "warning: %s\n", r.run.warnings[i].c_str());
+  print_summary(r.scenario, r.run);
+  if (!r.recorded)
+    std::printf("runs.csv   has no row %llu yet (the campaign was stopped before it)\n",
+                static_cast<unsigned long long>(index));
+  else if (r.matches())
+    std::printf("runs.csv   row %llu reproduced bit for bit\n",
+                static_cast<unsigned long long>(index));
+  else
+    std::fprintf(stderr,
+                 "warning: the replay differs from row %llu of %s/runs.csv (another build of "
+                 "coxswain?)\n  runs.csv: %s\n  replay:   %s\n",
+                 static_cast<unsigned long long>(index), dir.c_str(), r.recorded->c_str(),
+                 r.replayed.c_str());
+  std::printf("written    %s/timeseries.csv, %s/summary.json\n", o.out_dir.c_str(),
+              o.out_dir.c_str());
+  return exit_code(r.run.result.status);
 }
 
 struct CampaignArgs {
@@ -276,6 +328,7 @@ struct CampaignArgs {
   std::uint64_t seed = 0;
   int threads = 0;
   bool runs_given = false, seed_given = false, resume = false, quiet = false, force = false;
+  std::uint64_t replay = 0;
 };
 
 int run_campaign_command([[maybe_unused]] int argc, [[maybe_unused]] char** argv,
@@ -328,7 +381,7 @@ int run_campaign_command([[maybe_unused]] int argc, [[maybe_unused]] char** argv
       std::printf("written    %s/runs.csv, %s/campaign.json\n", opt.out_dir.c_str(),
                   opt.out_dir.c_str());
       for (const auto& m : r.messages) std::fprintf(stderr, "invalid %s\n", m.c_str());
-      print_failures(r);
+      print_failures(r, opt.out_dir);
       if (!r.complete)
         std::fprintf(stderr, "stopped: %llu of %llu runs done; complete them with --resume\n",
                      static_cast<unsigned long long>(r.counts.done),
@@ -412,7 +465,10 @@ int main(int argc, char** argv) {
   CampaignArgs ca;
   auto* campaign = app.add_subcommand(
       "campaign", "Monte Carlo runs and sweeps from the scenario's campaign section");
-  campaign->add_option("scenario", ca.scenario, "scenario file or shipped name")->required();
+  campaign
+      ->add_option("scenario", ca.scenario,
+                   "scenario file or shipped name; with --replay, the campaign's --out DIR")
+      ->required();
   auto* runs_opt =
       campaign->add_option("--runs", ca.runs, "runs per grid point (default: the section's runs)");
   auto* seed_opt =
@@ -425,6 +481,14 @@ int main(int argc, char** argv) {
   campaign->add_flag("--quiet", ca.quiet, "no progress bar");
   campaign->add_flag("--force", ca.force,
                      "overwrite earlier results in --out; allow a grid above the cap");
+  auto* replay_opt = campaign->add_option(
+      "--replay", ca.replay,
+      "rerun run INDEX of the campaign in DIR with exactly its values: timeseries.csv and "
+      "summary.json into --out (default DIR/replay-INDEX)");
+  for (auto* o : {runs_opt, seed_opt}) replay_opt->excludes(o);
+  for (const char* name : {"--threads", "--set", "--resume", "--quiet"})
+    replay_opt->excludes(campaign->get_option(name));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -451,6 +515,8 @@ int main(int argc, char** argv) {
       std::printf("%s", parameter_table_markdown(keys_type).c_str());
       return kOk;
     }
+    if (*campaign && replay_opt->count() > 0)
+      return run_replay_command(ca.scenario, ca.replay, ca.out_dir, ca.force);
     if (*campaign) {
       ca.runs_given = runs_opt->count() > 0;
       ca.seed_given = seed_opt->count() > 0;
