@@ -4,10 +4,13 @@
 Usage:
     coxswain_plot.py DIR [--out FIGDIR] [--dpi N] [--format png|pdf|svg]
 
-DIR is detected as one of three layouts:
+DIR is detected as one of four layouts:
     RUN        DIR/timeseries.csv + DIR/summary.json
     COMPARE    DIR/compare.json + DIR/<controller>/{timeseries.csv,summary.json}
     REPRODUCE  DIR/tables.json + DIR/runs/<case>/<controller>/{timeseries.csv,summary.json}
+    CAMPAIGN   DIR/runs.csv + DIR/campaign.json + DIR/campaign.lock.json: histograms, the
+               metrics against each varied key, a success map, the worst runs replayed
+               (coxswain_campaign_plot.py)
 
 Figures go to FIGDIR (default DIR/figures) as <panel>.<fmt> (RUN, COMPARE) or
 <case>/<panel>.<fmt> (REPRODUCE), panels a_path, b_errors, c_heading_surge,
@@ -326,7 +329,8 @@ def discover(root):
     if _is_run_dir(root):
         return "run", [("", [root])]
     raise InputError(f"{root}: not a coxswain output directory (expected "
-                     f"timeseries.csv + summary.json, compare.json, or tables.json)")
+                     f"timeseries.csv + summary.json, compare.json, tables.json, or runs.csv + "
+                     f"campaign.json + campaign.lock.json)")
 
 
 def assign_colours(runs):
@@ -774,7 +778,8 @@ def parse_args(argv):
         prog="coxswain_plot.py",
         description="Plot coxswain run/compare/reproduce output as the paper's "
                     "figure panels (a)-(g).")
-    p.add_argument("dir", metavar="DIR", help="RUN, COMPARE or REPRODUCE output directory")
+    p.add_argument("dir", metavar="DIR",
+                   help="RUN, COMPARE, REPRODUCE or CAMPAIGN output directory")
     p.add_argument("--out", metavar="FIGDIR",
                    help="output directory (default DIR/figures)")
     p.add_argument("--dpi", type=int, default=STYLE["dpi"], metavar="N",
@@ -787,10 +792,54 @@ def parse_args(argv):
     return a
 
 
+def main_campaign(root, out_root, args):
+    """The CAMPAIGN layout (coxswain_campaign_plot.py)."""
+    import warnings
+    import coxswain_campaign_plot as cp
+    try:
+        c = cp.load_campaign(root)
+        plt = setup_matplotlib()
+    except (InputError, cp.InputError) as e:
+        print(f"coxswain_plot: error: {e}", file=sys.stderr)
+        return EXIT_INPUT
+    exe = cp.coxswain_executable()
+    if exe is None:
+        print("coxswain_plot: the worst runs are not drawn: no coxswain executable to replay "
+              "them (set COXSWAIN_EXE or put coxswain on PATH)", file=sys.stderr)
+    try:
+        figures = cp.campaign_figures(plt, c, exe)
+    except cp.InputError as e:
+        print(f"coxswain_plot: error: {e}", file=sys.stderr)
+        return EXIT_INPUT
+    umask = _umask()
+    try:
+        make_dirs(out_root)
+        for stem, fig, _ in figures:
+            try:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")
+                    fig.tight_layout(pad=0.6)
+                save_atomic(fig, os.path.join(out_root, f"{stem}.{args.format}"), args.format,
+                            args.dpi, umask)
+            finally:
+                plt.close(fig)
+    except OutputError as e:
+        print(f"coxswain_plot: error: {e}", file=sys.stderr)
+        return EXIT_OUTPUT
+    print(f"coxswain_plot: campaign: {len(figures)} figures from {c.run.size} runs -> "
+          f"{out_root}")
+    return EXIT_OK
+
+
 def main(argv=None):
     args = parse_args(sys.argv[1:] if argv is None else argv)
     root = args.dir
     out_root = args.out if args.out else os.path.join(root, "figures")
+    if os.path.isdir(root):
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import coxswain_campaign_plot as cp
+        if cp.is_campaign_dir(root):
+            return main_campaign(root, out_root, args)
     try:
         layout, job_dirs = discover(root)
         # Validate every summary.json and CSV header before writing anything;

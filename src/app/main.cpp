@@ -149,6 +149,11 @@ int run_plot(const std::string& dir) {
   std::error_code ec;
   const std::string python =
       py ? py : (fs::exists("/usr/bin/python3", ec) ? "/usr/bin/python3" : "python3");
+  // A campaign's figures replay its worst runs with this very executable.
+  if (!std::getenv("COXSWAIN_EXE")) {
+    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) ::setenv("COXSWAIN_EXE", self.c_str(), 1);
+  }
   std::vector<std::string> args = {python, script, dir};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -447,10 +452,11 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   reproduce->add_flag("--force", force, "overwrite earlier results in --out");
 
-  auto* plot =
-      app.add_subcommand("plot", "render the figure panels of a run/compare/reproduce directory");
+  auto* plot = app.add_subcommand(
+      "plot", "render the figures of a run, compare, reproduce or campaign directory");
   std::string plot_dir;
-  plot->add_option("dir", plot_dir, "output directory of run, compare or reproduce")->required();
+  plot->add_option("dir", plot_dir, "output directory of run, compare, reproduce or campaign")
+      ->required();
 
   auto* list = app.add_subcommand("list", "list the shipped scenarios");
 
