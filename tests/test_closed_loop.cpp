@@ -63,7 +63,7 @@ class AftcPaperCase : public ::testing::TestWithParam<PaperCase> {};
 
 TEST_P(AftcPaperCase, ConvergesWithinLimitsAndEstimatesTheYawDisturbance) {
   const PaperCase& pc = GetParam();
-  const Scenario s = every_period(std::string("paper/") + pc.name);
+  const Scenario s = every_period(std::string("paper/") + pc.name, {"output.lyapunov=true"});
   const RunArtifacts run = run_scenario(s, "aftc");
   ASSERT_EQ(run.result.status, RunStatus::ok) << run.result.reason;
   EXPECT_LT(run.result.metrics.rms_ye_tail, pc.rms_ye_tail_bound);

@@ -558,10 +558,11 @@ TEST(PropertyControllers, ExtremeGainsThroughTheCliNeverWriteNaN) {
   for (const char* extra : cases) {
     SCOPED_TRACE(extra);
     const auto out = work / ("out" + std::to_string(i++));
-    const test::CliResult r =
-        test::run_cli("run paper/straight-weak --set duration=20 --set output.record_every=1 " +
-                          std::string(extra) + " --out '" + out.string() + "'",
-                      work);
+    const test::CliResult r = test::run_cli(
+        "run paper/straight-weak --set duration=20 --set output.record_every=1 "
+        "--set output.lyapunov=true " +
+            std::string(extra) + " --out '" + out.string() + "'",
+        work);
     ASSERT_TRUE(r.code == 0 || r.code == 2 || r.code == 3 || r.code == 5) << r.code << " " << r.err;
     if (r.code == 2) continue;
     const std::string csv = test::slurp((out / "timeseries.csv").string());

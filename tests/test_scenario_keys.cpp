@@ -55,7 +55,7 @@ TEST(ScenarioKeys, ListTheFileTheOverridesAndTheDefaults) {
   // Defaults of keys the file does not mention: the structs' own values.
   EXPECT_EQ(keys.at("controller.annc.k_s").number, AnncParams{}.k_s);
   EXPECT_EQ(keys.at("output.lyapunov").kind, ScenarioKey::Kind::flag);
-  EXPECT_EQ(keys.at("output.lyapunov").number, 1.0);
+  EXPECT_EQ(keys.at("output.lyapunov").number, 0.0);  // off by default (docs/performance.md)
   EXPECT_EQ(keys.at("name").text, "straight-weak");
   // Every path key of the chosen type, none of the others.
   EXPECT_EQ(keys.count("path.x0"), 1u);

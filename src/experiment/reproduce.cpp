@@ -97,7 +97,8 @@ ReproduceResult reproduce_paper(const ReproduceOptions& opt) {
   for (const auto& c : paper_cases()) {
     std::vector<std::string> sets;
     if (opt.duration_override > 0) sets.push_back("duration=" + fmt(opt.duration_override, 17));
-    const Scenario s = load_scenario("paper/" + c, sets);
+    Scenario s = load_scenario("paper/" + c, sets);
+    s.output.lyapunov = true;  // shown with the paper's runs (docs/equations.md, eq. 88)
     std::map<std::string, Metrics> m;
     ordered_json& jc = j["cases"][c];
     for (const auto& ctrl : controllers) {

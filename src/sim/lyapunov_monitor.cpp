@@ -16,8 +16,9 @@ LyapunovTerms AftcLyapunovMonitor::compute(const AftcController& c, const Vessel
   const VesselParams& M = c.context().nominal;
   LyapunovTerms L;
 
-  // eq. (15) with the true sideslip and the frame at the controller's theta.
-  const PathFrame f = path_frame(c.context().path, z.guidance.theta, s.x, s.y);
+  // eq. (15) with the true sideslip and the errors at the controller's theta (eq. 10 alone: the
+  // course gamma_p is not needed).
+  const PathErrors f = path_errors(c.context().path, z.guidance.theta, s.x, s.y);
   const double beta_tilde = std::atan2(s.v, s.u) - z.guidance.beta_hat;
   L.V_g = 0.5 * (square(f.x_e) + square(f.y_e)) + square(beta_tilde) / (2.0 * p.k_beta);
 

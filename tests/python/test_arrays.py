@@ -9,7 +9,7 @@ import coxswain
 
 @pytest.fixture(scope="module")
 def result():
-    return coxswain.run("paper/straight-weak")
+    return coxswain.run("paper/straight-weak", set={"output.lyapunov": True})
 
 
 def address(a):

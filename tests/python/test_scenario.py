@@ -11,7 +11,7 @@ def test_keys_hold_the_file_the_overrides_and_the_defaults():
     assert s["path.heading_deg"] == 45.0  # file, in the key's unit
     assert s["controller.annc.k_s"] == 10.0  # default
     assert s["integrator.substeps"] == 1 and isinstance(s["integrator.substeps"], int)
-    assert s["output.lyapunov"] is True
+    assert s["output.lyapunov"] is False  # off by default (docs/performance.md)
     assert s["controller.type"] == "aftc"
     assert s["vessel.preset"] == "paper-usv"
     assert len(s) == len(s.keys()) == len(s.to_dict()) > 100
@@ -33,12 +33,12 @@ def test_a_change_is_validated_and_takes_effect():
 
 def test_values_of_every_python_type():
     s = coxswain.load("paper/straight-weak")
-    s["output.lyapunov"] = False
+    s["output.lyapunov"] = True
     s["output.record_every"] = np.int64(5)
     s["controller.aftc.k_psi"] = np.float64(0.1) + 0.2  # shortest round trip: exact
     assert s["controller.aftc.k_psi"] == 0.1 + 0.2
     r = coxswain.run(s)
-    assert "lyapunov_V" not in r and r.rows == 200 * 100 // 5 + 1
+    assert "lyapunov_V" in r and r.rows == 200 * 100 // 5 + 1
     # A list value (a flow sequence in YAML).
     w = coxswain.load_text("path: {type: waypoints, points: [[0, 0], [10, 0]]}\nduration: 20\n")
     w["path.points"] = [[0, 0], [50, 0], [50, 50]]

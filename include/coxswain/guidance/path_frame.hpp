@@ -17,6 +17,27 @@ struct PathFrame {
   double x_e = 0.0, y_e = 0.0;  // along- and cross-track error, eq. (10) (m)
 };
 
+/// The errors of eq. (10) of (x, y) against path point p: the unit tangent's cos and sin of
+/// gamma_p without a trigonometric call (for a degenerate tangent, |p'| <= kMinPathSpeed, those of
+/// gamma_p = 0, as path_frame() keeps it).
+struct PathErrors {
+  double x_e = 0.0, y_e = 0.0;
+};
+inline PathErrors path_errors(const PathPoint& p, double path_speed, double x, double y) {
+  const bool degenerate = !(path_speed > kMinPathSpeed);
+  const double c = degenerate ? 1.0 : p.dx / path_speed;
+  const double s = degenerate ? 0.0 : p.dy / path_speed;
+  const double ex = x - p.x, ey = y - p.y;
+  return {ex * c + ey * s, -ex * s + ey * c};  // eq. (10)
+}
+
+/// eq. (10) alone at path variable theta: path_frame()'s x_e and y_e, bit for bit, without the
+/// course gamma_p (an atan2) and its rate (for observers such as the Lyapunov monitor).
+inline PathErrors path_errors(const Path& path, double theta, double x, double y) {
+  const PathPoint p = evaluate(path, theta);
+  return path_errors(p, std::sqrt(p.dx * p.dx + p.dy * p.dy), x, y);
+}
+
 /// eqs. (9)-(10) at path variable theta for position (x, y); gamma_p's rate comes from the exact
 /// curvature (x' y'' - y' x'') / |p'|^2.
 inline PathFrame path_frame(const Path& path, double theta, double x, double y) {
@@ -32,13 +53,9 @@ inline PathFrame path_frame(const Path& path, double theta, double x, double y) 
     f.gamma_p = std::atan2(p.dy, p.dx);  // eq. (9)
     f.dgamma_dtheta = (p.dx * p.ddy - p.dy * p.ddx) / speed2;
   }
-  // cos and sin of gamma_p straight from the unit tangent: no trigonometric call.
-  const bool degenerate = f.path_speed == kMinPathSpeed;
-  const double c = degenerate ? 1.0 : p.dx / f.path_speed;
-  const double s = degenerate ? 0.0 : p.dy / f.path_speed;
-  const double ex = x - p.x, ey = y - p.y;
-  f.x_e = ex * c + ey * s;   // eq. (10)
-  f.y_e = -ex * s + ey * c;  // eq. (10)
+  const PathErrors e = path_errors(p, f.path_speed, x, y);  // eq. (10)
+  f.x_e = e.x_e;
+  f.y_e = e.y_e;
   return f;
 }
 

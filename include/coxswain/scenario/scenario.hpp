@@ -28,7 +28,9 @@ struct ControllerSpec {
 struct OutputSpec {
   bool stream = false;  // write timeseries.csv while running (memory flat in duration)
   std::size_t stream_chunk_rows = 4096;
-  bool lyapunov = true;  // AFTC runs: evaluate the Lyapunov monitor (column lyapunov_V)
+  // AFTC runs: evaluate the Lyapunov monitor (column lyapunov_V). Off by default: it costs about
+  // a tenth of a control period (docs/performance.md); `coxswain reproduce` turns it on.
+  bool lyapunov = false;
 };
 
 /// One key of a loaded scenario and the value it took: from the file, a --set override or the
