@@ -64,13 +64,13 @@ bool same(const AftcState& a, const AftcState& b) {
          a.Theta_u_hat == b.Theta_u_hat && a.zeta_r == b.zeta_r && a.zeta_u == b.zeta_u;
 }
 
-/// Collects keys; optionally poisons one key (NaN, or an unknown choice).
+/// Collects keys; optionally poisons one key (-inf, or an unknown choice; NaN would be `auto`).
 struct KeyVisitor {
   std::vector<std::string> keys;
   std::string poison;
   void number(const char* k, double& x, Range, const char*, const char*) {
     keys.emplace_back(k);
-    if (poison == k) x = NAN;
+    if (poison == k) x = -INFINITY;
   }
   void flag(const char* k, bool&, const char*) { keys.emplace_back(k); }
   void choice(const char* k, std::string& x, std::initializer_list<const char*>, const char*) {
@@ -238,7 +238,7 @@ TEST(AftcAdaptive, ThetaHatStaysNonNegative) {
     }
   }
   // And inside the controller, over random measurements.
-  AftcParams p;
+  AftcParams p = AftcParams::paper();
   p.Theta_r_hat0 = 0.0;
   AftcController c(context(), p);
   c.reset(Measurement{});
@@ -271,7 +271,7 @@ TEST(AftcAdaptive, TrueThetaOfEqs46And62) {
 // ------------------------------------------------------------------ parameters
 
 TEST(AftcParams, DefaultsAreThePaperValues) {
-  const AftcParams p;  // Sec. 6.1.1
+  const AftcParams p = AftcParams::paper();  // Sec. 6.1.1
   EXPECT_EQ(p.k_beta, 6.0);
   EXPECT_EQ(p.Delta, 10.0);
   EXPECT_EQ(p.k_s, 10.0);
@@ -297,7 +297,7 @@ TEST(AftcParams, DefaultsAreThePaperValues) {
 
 TEST(AftcParams, KeysAreThePaperNames) {
   KeyVisitor v;
-  AftcParams p;
+  AftcParams p = AftcParams::paper();
   visit_params(v, p);
   const std::vector<std::string> expected = {"k_beta",
                                              "Delta",
@@ -345,7 +345,18 @@ TEST(AftcParams, KeysAreThePaperNames) {
                                              "use_nn",
                                              "finite_time_aux",
                                              "differentiator",
-                                             "filter_time_constant"};
+                                             "filter_time_constant",
+                                             "profile",
+                                             "beta_hat_max",
+                                             "beta_windup_guard",
+                                             "sideslip_compensation",
+                                             "cross_term_length",
+                                             "r_d_max",
+                                             "nn_gain_max_r",
+                                             "nn_gain_max_u",
+                                             "conditional_adaptation",
+                                             "turn_slowdown",
+                                             "fcdo_power_layer"};
   EXPECT_EQ(std::set<std::string>(v.keys.begin(), v.keys.end()),
             std::set<std::string>(expected.begin(), expected.end()));
   EXPECT_EQ(v.keys.size(), expected.size());  // no key twice
@@ -353,11 +364,11 @@ TEST(AftcParams, KeysAreThePaperNames) {
 
 TEST(AftcParams, ValidateNamesTheField) {
   KeyVisitor names;
-  AftcParams def;
+  AftcParams def = AftcParams::paper();
   visit_params(names, def);
   for (const std::string& key : names.keys) {
     if (key == "use_fcdo" || key == "use_nn" || key == "finite_time_aux") continue;
-    AftcParams p;
+    AftcParams p = AftcParams::paper();
     KeyVisitor poison;
     poison.poison = key;
     visit_params(poison, p);
@@ -368,29 +379,29 @@ TEST(AftcParams, ValidateNamesTheField) {
       EXPECT_EQ(std::string(e.what()).rfind(key, 0), 0u) << e.what();
     }
   }
-  AftcParams p;
+  AftcParams p = AftcParams::paper();
   p.k_r = -1.0;
   EXPECT_THROW(validate(p), std::invalid_argument);
-  p = AftcParams{};
+  p = AftcParams::paper();
   p.td3.a1 = 20.0;  // a3 a2 = 9 < a1: not Hurwitz
   EXPECT_THROW(validate(p), std::invalid_argument);
-  p = AftcParams{};
+  p = AftcParams::paper();
   p.fcdo.gamma = 1.0;
   EXPECT_THROW(validate(p), std::invalid_argument);
 }
 
 TEST(AftcParams, ConstructorRejectsUnstableControlPeriod) {
   try {
-    AftcController c(context(0.2), AftcParams{});  // iota1 h = 4
+    AftcController c(context(0.2), AftcParams::paper());  // iota1 h = 4
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("iota1"), std::string::npos) << e.what();
   }
-  AftcParams p;
+  AftcParams p = AftcParams::paper();
   p.differentiator = "first_order";
   p.filter_time_constant = 0.005;
   EXPECT_THROW(AftcController(context(), p), std::invalid_argument);
-  p = AftcParams{};
+  p = AftcParams::paper();
   p.fcdo.D1 = {150.0, 10.0, 10.0};  // h D1 = 1.5
   EXPECT_THROW(AftcController(context(), p), std::invalid_argument);
   p.use_fcdo = false;  // the FCDO is not run: its gains do not matter
@@ -409,7 +420,7 @@ TEST(AftcController, ReadsNoTruth) {
                                void (AftcController::*)(const Measurement&)>);
   static_assert(sizeof(Measurement) == 7 * sizeof(double));  // t, x, y, psi, u, v, r
   // And it is a function of the measurements only: two controllers fed the same sequence agree.
-  AftcController a(context(), AftcParams{}), b(context(), AftcParams{});
+  AftcController a(context(), AftcParams::paper()), b(context(), AftcParams::paper());
   const Measurement m0{0.0, 1.0, 8.0, 0.3, 0.5, 0.05, -0.02};
   a.reset(m0);
   b.reset(m0);
@@ -422,7 +433,7 @@ TEST(AftcController, ReadsNoTruth) {
 }
 
 TEST(AftcController, SignalsAreNamedAsDocumented) {
-  AftcController c(context(), AftcParams{});
+  AftcController c(context(), AftcParams::paper());
   const std::vector<std::string> expected = {"psi_dc",  "beta_hat",    "d_u_hat",     "d_v_hat",
                                              "d_r_hat", "Theta_u_hat", "Theta_r_hat", "zeta_u",
                                              "zeta_r",  "r_d",         "psi_tilde",   "r_tilde",
@@ -433,7 +444,7 @@ TEST(AftcController, SignalsAreNamedAsDocumented) {
 }
 
 TEST(AftcController, ResetPutsEveryStateAtRest) {
-  AftcParams p;
+  AftcParams p = AftcParams::paper();
   p.Theta_r_hat0 = 0.2;
   p.Theta_u_hat0 = 0.3;
   p.beta_hat0 = 0.05;
@@ -465,7 +476,7 @@ TEST(AftcController, OnThePathAtCruiseCommandsTheDampingFeedforward) {
   // psi = gamma_p, u = u_d, v = r = 0 on the path: psi_tilde = y_e = 0, delta = 1 (eq. 24 at
   // psi_e = 0, beta = beta_hat = 0), vartheta = 0, r_d = 0, and eqs. (54), (67) reduce to
   // tau_r = -m33 f_r = 0, tau_u = -m11 f_u = d11 u_d.
-  AftcController c(context(), AftcParams{});
+  AftcController c(context(), AftcParams::paper());
   const Measurement m{0.0, 30.0, 30.0, kLine, 1.0, 0.0, 0.0};
   c.reset(m);
   const Wrench w = c.update(m);
@@ -480,7 +491,7 @@ TEST(AftcController, OnThePathAtCruiseCommandsTheDampingFeedforward) {
 TEST(AftcController, CommandIsEqs54And67AsPrinted) {
   // After a saturated transient (TD, Theta_hat, zeta, FCDO all non-trivial), the command equals
   // the laws written out as in the paper (with the errata), term by term.
-  AftcParams p;
+  AftcParams p = AftcParams::paper();
   p.beta_source = "measured";
   ControllerContext ctx = context();
   ctx.limits = {-50.0, 50.0, -20.0, 20.0};  // tight: Delta_tau != 0
@@ -548,7 +559,7 @@ TEST(AftcController, FiniteForRandomAndExtremeMeasurements) {
       for (int trial = 0; trial < 50; ++trial) {
         ControllerContext ctx = context();
         ctx.path = path;
-        AftcParams p;
+        AftcParams p = AftcParams::paper();
         p.differentiator = diff;
         p.beta_source = trial % 2 ? "measured" : "estimate";
         AftcController c(ctx, p);
@@ -574,7 +585,7 @@ TEST(AftcController, FiniteForRandomAndExtremeMeasurements) {
 
 TEST(AftcController, NonFiniteMeasurementReturnsSafeCommandAndRaisesFault) {
   ControllerContext ctx = context();
-  AftcController c(ctx, AftcParams{});
+  AftcController c(ctx, AftcParams::paper());
   const Measurement good{0.0, 1.0, 10.0, 0.2, 0.9, 0.0, 0.01};
   c.reset(good);
   c.update(good);
@@ -594,12 +605,12 @@ TEST(AftcController, NonFiniteMeasurementReturnsSafeCommandAndRaisesFault) {
   EXPECT_FALSE(c.fault());
   // Asymmetric limits that exclude 0: the limit nearest to 0.
   ctx.limits = {10.0, 400.0, -200.0, 200.0};
-  AftcController d(ctx, AftcParams{});
+  AftcController d(ctx, AftcParams::paper());
   d.reset(good);
   const Wrench w = d.update(Measurement{0.0, NAN, 0, 0, 0, 0, 0});
   EXPECT_EQ(w.tau_u, 10.0);
   // A non-finite first measurement: reset does not poison the states.
-  AftcController e(context(), AftcParams{});
+  AftcController e(context(), AftcParams::paper());
   e.reset(Measurement{0.0, NAN, 0, 0, 0, 0, 0});
   EXPECT_TRUE(e.fault());
   EXPECT_TRUE(all_finite(e.state()));
@@ -618,30 +629,30 @@ TEST(AftcController, AblationsSwitchTheirParts) {
       c->update(Measurement{k * kH, 0.01 * k, 10.0, 0.001 * k, 0.5, 0.05 + 0.001 * k, 0.02});
     return c;
   };
-  AftcParams p;
+  AftcParams p = AftcParams::paper();
   p.use_fcdo = false;
   auto a = run(p);
   EXPECT_EQ(a->signal_values()[AftcController::kDuHat], 0.0);
   EXPECT_EQ(a->signal_values()[AftcController::kDrHat], 0.0);
-  p = AftcParams{};
+  p = AftcParams::paper();
   p.use_nn = false;
   p.Theta_r_hat0 = 1.0;  // frozen at 0 regardless
   auto b = run(p);
   EXPECT_EQ(b->state().Theta_r_hat, 0.0);
   EXPECT_EQ(b->state().Theta_u_hat, 0.0);
-  p = AftcParams{};
+  p = AftcParams::paper();
   p.differentiator = "first_order";
   auto c = run(p);
   EXPECT_EQ(c->state().td3.v2, 0.0);  // the TDs are not run
   EXPECT_NE(c->state().psi_filter.x2, 0.0);
-  p = AftcParams{};
+  p = AftcParams::paper();
   p.finite_time_aux = false;
   auto d = run(p);
   const AftcStep& st = d->last_step();
   EXPECT_NEAR(d->state().zeta_u,
               st.state.zeta_u + kH * (-p.k_zeta_u1 * st.state.zeta_u + st.delta_tau.tau_u),
               1e-12 * (1.0 + std::abs(st.state.zeta_u)));  // linear: k_zeta0 dropped
-  auto e = run(AftcParams{});
+  auto e = run(AftcParams::paper());
   EXPECT_GT(e->state().Theta_r_hat, 0.0);
   EXPECT_NE(e->signal_values()[AftcController::kDuHat], 0.0);
 }
@@ -651,7 +662,7 @@ TEST(AftcController, AblationsSwitchTheirParts) {
 TEST(AftcLyapunov, ZeroAtTheEquilibriumAndNaNForAnotherController) {
   // On the path at cruise, zero deviation (Theta = 0 = Theta_hat), p_tilde = 0, zeta = 0,
   // r_d = 0, beta = beta_hat = 0: every term of eq. (88) vanishes.
-  AftcController c(context(), AftcParams{});
+  AftcController c(context(), AftcParams::paper());
   const Measurement m{0.0, 30.0, 30.0, kLine, 1.0, 0.0, 0.0};
   c.reset(m);
   c.update(m);
@@ -664,14 +675,14 @@ TEST(AftcLyapunov, ZeroAtTheEquilibriumAndNaNForAnotherController) {
   const double Tr = 0.1 * 50.0 / 80.0, Tu = 0.1 * 250.0 / 200.0;
   EXPECT_NEAR(mon.evaluate(0.0, s, c, truth), 0.5 * 80.0 * Tr * Tr + 0.5 * 200.0 * Tu * Tu, 1e-12);
   EXPECT_STREQ(mon.column_name(), "lyapunov_V");
-  AftcController other(context(), AftcParams{});
+  AftcController other(context(), AftcParams::paper());
   EXPECT_TRUE(std::isnan(mon.evaluate(0.0, s, other, truth)));
 }
 
 // ------------------------------------------------------------------ closed loop
 
 TEST(AftcClosedLoop, StraightLineWeakDisturbanceConverges) {
-  const RunOut out = smoke(AftcParams{});
+  const RunOut out = smoke(AftcParams::paper());
   const RunResult& r = out.result;
   ASSERT_EQ(r.status, RunStatus::ok) << r.reason;
   EXPECT_EQ(r.fault_periods, 0);
@@ -702,11 +713,11 @@ TEST(AftcClosedLoop, StraightLineWeakDisturbanceConverges) {
 TEST(AftcClosedLoop, AblationsAndOptionsStayBounded) {
   struct Case {
     const char* name;
-    AftcParams p;
+    AftcParams p = AftcParams::paper();
   };
   std::vector<Case> cases;
   auto add = [&](const char* n, auto edit) {
-    AftcParams p;
+    AftcParams p = AftcParams::paper();
     edit(p);
     cases.push_back({n, p});
   };

@@ -26,6 +26,7 @@ std::string yaml_value(const py::handle& v) {
 py::object key_value(const ScenarioKey& k) {
   switch (k.kind) {
     case ScenarioKey::Kind::number:
+      if (k.text == "auto") return py::str(k.text);  // a gain derived at construction
       return py::float_(k.number);
     case ScenarioKey::Kind::integer:
       return py::int_(static_cast<long long>(k.number));

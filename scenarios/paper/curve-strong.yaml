@@ -37,6 +37,7 @@ controller:
   type: aftc
   u_d: 1.0               # m/s
   aftc:                  # gains as Sec. 6 lists them
+    profile: paper       # the published laws (docs/equations.md, "Profiles")
     k_beta: 6
     Delta: 10
     k_s: 10

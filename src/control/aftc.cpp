@@ -11,26 +11,6 @@
 namespace coxswain {
 namespace {
 
-/// visit_params() visitor that throws on the first value outside its range.
-struct RangeChecker {
-  void number(const char* key, double& x, Range range, const char*, const char*) const {
-    if (!range.contains(x))
-      throw std::invalid_argument(std::string(key) + " must be " + range.describe() + " (got " +
-                                  std::to_string(x) + ")");
-  }
-  void flag(const char*, bool&, const char*) const {}
-  void choice(const char* key, std::string& x, std::initializer_list<const char*> allowed,
-              const char*) const {
-    std::string list;
-    for (const char* a : allowed) {
-      if (x == a) return;
-      list += list.empty() ? a : std::string(", ") + a;
-    }
-    throw std::invalid_argument(std::string(key) + " must be one of: " + list + " (got '" + x +
-                                "')");
-  }
-};
-
 AftcParams validated(AftcParams p) {
   validate(p);
   return p;
@@ -56,27 +36,32 @@ AuxiliaryParams aux_params(double k1, double k0, double eps, bool finite_time) {
 }  // namespace
 
 void validate(const AftcParams& p) {
-  RangeChecker check;
   AftcParams copy = p;
-  visit_params(check, copy);
+  check_ranges(copy);
   if (!(p.td3.a3 * p.td3.a2 > p.td3.a1))
     throw std::invalid_argument("a1, a2, a3 must satisfy a3 * a2 > a1 (TD of eq. (47) Hurwitz)");
 }
 
 AftcController::AftcController(ControllerContext ctx, AftcParams params)
     : Controller(std::move(ctx)),
-      params_(validated(std::move(params))),
+      params_(validated(resolve_aftc_params(validated(std::move(params)), ctx_))),
       beta_source_(params_.beta_source == "measured" ? BetaSource::measured : BetaSource::estimate),
       differentiator_(params_.differentiator == "first_order" ? Differentiator::first_order
                                                               : Differentiator::td),
-      ialos_(ctx_.path, IalosParams{params_.Delta, params_.k_beta, params_.k_s}),
+      ialos_(ctx_.path,
+             IalosParams{params_.Delta, params_.k_beta, params_.k_s, params_.beta_hat_max,
+                         switch_on(params_.sideslip_compensation), 0.5 * ctx_.u_d}),
       td3_(params_.td3),
       td2_(params_.td2),
       psi_filter_(params_.filter_time_constant),
       vartheta_filter_(params_.filter_time_constant),
       fcdo_(ctx_.nominal, params_.fcdo),
-      theta_r_(SingleParameterParams{params_.c_r, params_.sigma_r, params_.Theta_r_max}),
-      theta_u_(SingleParameterParams{params_.c_u, params_.sigma_u, params_.Theta_u_max}),
+      theta_r_(SingleParameterParams{params_.c_r, params_.sigma_r, params_.Theta_r_max,
+                                     params_.nn_gain_max_r,
+                                     switch_on(params_.conditional_adaptation)}),
+      theta_u_(SingleParameterParams{params_.c_u, params_.sigma_u, params_.Theta_u_max,
+                                     params_.nn_gain_max_u,
+                                     switch_on(params_.conditional_adaptation)}),
       zeta_r_(
           aux_params(params_.k_zeta_r1, params_.k_zeta_r0, params_.eps_r, params_.finite_time_aux)),
       zeta_u_(
@@ -106,6 +91,7 @@ AftcController::AftcController(ControllerContext ctx, AftcParams params)
         "k_zeta_u1, k_zeta_u0, eps_u: need h (k_zeta_u1 + 1.5 k_zeta_u0 / sqrt(eps_u)) < 2");
   if (!(h * params_.sigma_r <= 1.0)) throw std::invalid_argument("sigma_r must be <= 1 / h");
   if (!(h * params_.sigma_u <= 1.0)) throw std::invalid_argument("sigma_u must be <= 1 / h");
+  beta_guard_ = switch_on(params_.beta_windup_guard);
   declare_signals({"psi_dc", "beta_hat", "d_u_hat", "d_v_hat", "d_r_hat", "Theta_u_hat",
                    "Theta_r_hat", "zeta_u", "zeta_r", "r_d", "psi_tilde", "r_tilde", "u_tilde",
                    "vartheta_c", "delta"});
@@ -157,6 +143,11 @@ void AftcController::front_end(const Measurement& m, AftcStep& st) const {
               sinc(st.psi_tilde) * (Delta + g.y_e * st.beta + Delta * g.beta_hat * st.beta)) /
              g.los_norm;
   st.vartheta = g.U * st.delta * g.y_e;  // input of the TD (48)
+  // Robust profile, scaled cross term: the backstepping of eq. (38) on the guidance term
+  // V1 = ln(1 + y_e^2 / Lambda^2) / 2 instead of y_e^2 / 2 divides the term by Lambda^2 + y_e^2:
+  // in 1/s like k_psi, and bounded by U / (2 Lambda) however far the path is.
+  const double Lambda = params_.cross_term_length;
+  if (Lambda > 0.0) st.vartheta /= Lambda * Lambda + g.y_e * g.y_e;
 }
 
 void AftcController::reset(const Measurement& m) {
@@ -216,9 +207,14 @@ Wrench AftcController::update(const Measurement& m) {
 
   // ---- yaw, eqs. (37)-(38), (45), (49), (54)
   st.r_d = -p.k_psi * st.psi_tilde + psi_dc_dot - st.vartheta;  // eq. (38), psi_d' -> psi_dc'
-  st.r_tilde = m.r - st.r_d;                                    // eq. (37)
   // eq. (49) corrected (errata: k_psi, not k_2)
   st.r_d_dot = -p.k_psi * (m.r - psi_dc_dot) + psi_dc_ddot - vartheta_c_dot;
+  // Robust profile: r_d within the vessel's turning ability; a clamped r_d is constant.
+  if (p.r_d_max > 0.0 && std::abs(st.r_d) > p.r_d_max) {
+    st.r_d = clamp(st.r_d, -p.r_d_max, p.r_d_max);
+    st.r_d_dot = 0.0;
+  }
+  st.r_tilde = m.r - st.r_d;                               // eq. (37)
   const NominalAccel f = nominal_accel(M, m.u, m.v, m.r);  // eq. (5), nominal
   st.phi_r = phi_yaw(m.u, m.v, m.r);                       // eq. (45)
   const double nn_r = p.use_nn ? M.m33 * theta_r_.feedback(st.phi_r, st.r_tilde) : 0.0;
@@ -230,9 +226,19 @@ Wrench AftcController::update(const Measurement& m) {
   // ---- surge, eqs. (55), (61), (67); u_d' = 0 for a constant u_d (errata), else the speed
   // profile's (docs/paths.md): m11 u_d' enters eq. (67) from the derivative of eq. (55).
   const SpeedCommand sp = speed_.at(g.theta);
-  const double u_d_dot = sp.du_ds * g.theta_dot;  // theta is arc length on a waypoint path
-  st.u_tilde = m.u - sp.u_d;                      // eq. (55)
-  st.phi_u = phi_surge(m.u, m.v, m.r);            // eq. (61)
+  double u_d = sp.u_d;
+  double u_d_dot = sp.du_ds * g.theta_dot;  // theta is arc length on a waypoint path
+  // Robust profile, turn slowdown: u_d scaled by f = 1 - s (1 - cos psi_tilde) / 2 while the
+  // heading is off, with f' = -s sin(psi_tilde) / 2 psi_tilde' (psi_tilde' = r - psi_dc').
+  if (p.turn_slowdown > 0.0) {
+    const double f_slow = 1.0 - 0.5 * p.turn_slowdown * (1.0 - std::cos(st.psi_tilde));
+    const double f_dot = -0.5 * p.turn_slowdown * std::sin(st.psi_tilde) * (m.r - psi_dc_dot);
+    u_d_dot = u_d_dot * f_slow + u_d * f_dot;
+    u_d *= f_slow;
+  }
+  st.u_d = u_d;
+  st.u_tilde = m.u - u_d;               // eq. (55)
+  st.phi_u = phi_surge(m.u, m.v, m.r);  // eq. (61)
   const double nn_u = p.use_nn ? M.m11 * theta_u_.feedback(st.phi_u, st.u_tilde) : 0.0;
   const double tau_uc = -p.k_u * st.u_tilde - M.m11 * f.f_u - d_hat.u - nn_u +
                         M.m11 * p.k_zeta_u * zeta_u_.value() +
@@ -252,13 +258,16 @@ Wrench AftcController::update(const Measurement& m) {
   }
   if (p.use_fcdo)
     fcdo_.advance(m.u, m.v, m.r, applied, h, st.fcdo);  // eq. (28), applied tau (errata)
+  const bool sat_r = st.delta_tau.tau_r != 0.0, sat_u = st.delta_tau.tau_u != 0.0;
   if (p.use_nn) {
-    theta_r_.advance(st.phi_r, st.r_tilde, h);  // eq. (51)
-    theta_u_.advance(st.phi_u, st.u_tilde, h);  // eq. (64) corrected: u_tilde^2 (errata)
+    theta_r_.advance(st.phi_r, st.r_tilde, h, sat_r);  // eq. (51)
+    theta_u_.advance(st.phi_u, st.u_tilde, h, sat_u);  // eq. (64) corrected: u_tilde^2 (errata)
   }
   zeta_r_.advance(st.delta_tau.tau_r, h);  // eqs. (52)-(53)
   zeta_u_.advance(st.delta_tau.tau_u, h);  // eqs. (65)-(66)
-  ialos_.advance(g, h);                    // eqs. (18)-(19)
+  // eqs. (18)-(19); robust windup guard: no crab-angle learning while far from the path (the
+  // LOS angle, not a crab angle, then explains the heading) or while the yaw moment saturates.
+  ialos_.advance(g, h, beta_guard_ && (std::abs(g.y_e) > p.Delta || sat_r));
 
   const AftcState next = collect();
   if (!finite(next) || !std::isfinite(tau_uc) || !std::isfinite(tau_rc)) {

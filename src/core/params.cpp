@@ -6,6 +6,11 @@
 namespace coxswain {
 
 std::string Range::describe() const {
+  if (auto_ok) {
+    Range plain = *this;
+    plain.auto_ok = false;
+    return plain.describe() + " or auto";
+  }
   std::ostringstream os;
   os.precision(12);
   const bool lo_inf = std::isinf(lo), hi_inf = std::isinf(hi);

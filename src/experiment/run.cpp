@@ -89,7 +89,8 @@ std::vector<std::string> step_size_warnings(const Scenario& s, const std::string
           "k_s * h < 2; here " + format_number(k_s * h)));
   };
   if (type == "aftc") {
-    const AftcParams& p = s.controller.aftc;
+    // The values the controller will use: `auto` gains resolved as the constructor resolves them.
+    const AftcParams p = resolve_aftc_params(s.controller.aftc, controller_context(s));
     if (p.differentiator == "td") {
       if (TrackingDifferentiator3::euler_stable(p.td3, h) &&
           !TrackingDifferentiator3::euler_stable(p.td3, h2))
@@ -205,6 +206,29 @@ RunArtifacts run_scenario(const Scenario& s, const std::string& controller_type,
   return run;
 }
 
+namespace {
+
+/// visit_params() visitor that writes every key's value into a JSON object.
+struct JsonWriter {
+  ordered_json& j;
+  void number(const char* k, double& x, Range, const char*, const char*) { j[k] = x; }
+  void flag(const char* k, bool& x, const char*) { j[k] = x; }
+  void choice(const char* k, std::string& x, std::initializer_list<const char*>, const char*) {
+    j[k] = x;
+  }
+};
+
+/// The values AFTC ran with: its `auto` gains and switches resolved (docs/equations.md).
+ordered_json resolved_aftc_json(const Scenario& s) {
+  ordered_json j;
+  JsonWriter w{j};
+  AftcParams p = resolve_aftc_params(s.controller.aftc, controller_context(s));
+  visit_params(w, p);
+  return j;
+}
+
+}  // namespace
+
 std::string summary_json(const Scenario& s, const RunArtifacts& run) {
   ordered_json j;
   const RunResult& r = run.result;
@@ -240,6 +264,7 @@ std::string summary_json(const Scenario& s, const RunArtifacts& run) {
       {"of_periods", r.periods},
       {"first_t", r.fault_periods ? ordered_json(r.first_fault_t) : ordered_json(nullptr)},
       {"in_last_fifth", r.fault_periods_tail}};
+  if (run.controller == "aftc") j["aftc_resolved"] = resolved_aftc_json(s);
   j["metrics"] = metrics_json(r.metrics);
   if (r.monitor) {
     const MonitorSummary& m = *r.monitor;

@@ -1,5 +1,6 @@
 #include "coxswain/guidance/ialos.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -13,6 +14,8 @@ Ialos::Ialos(Path path, IalosParams p) : path_(std::move(path)), p_(p) {
   require_positive(p_.Delta, "Delta");
   require_positive(p_.k_beta, "k_beta");
   require_positive(p_.k_s, "k_s");
+  if (!(p_.beta_max >= 0.0) || !std::isfinite(p_.beta_max))
+    throw std::invalid_argument("beta_hat_max must be a finite number >= 0");
 }
 
 void Ialos::reset(double theta0, double beta_hat0, double psi_reference) {
@@ -29,8 +32,14 @@ IalosOutput Ialos::evaluate(const Measurement& m) const {
   o.y_e = f.y_e;
   o.U = norm2(m.u, m.v);
 
-  // eq. (17), errata: psi_d = gamma_p - atan(y_e / Delta + beta_hat).
-  const double psi_d = f.gamma_p - std::atan(f.y_e / p_.Delta + s_.beta_hat);
+  // eq. (17), errata: psi_d = gamma_p - atan(y_e / Delta + beta_hat). Robust profile: minus the
+  // measured sideslip as well, so that the course (not the heading) points along the LOS vector
+  // and beta_hat is left with the part no measurement shows (a current); clamped like beta_hat.
+  if (p_.compensate_sideslip) {
+    const double bm = std::atan(m.v / std::max(std::abs(m.u), p_.speed_floor));
+    o.beta_m = p_.beta_max > 0.0 ? clamp(bm, -p_.beta_max, p_.beta_max) : bm;
+  }
+  const double psi_d = f.gamma_p - o.beta_m - std::atan(f.y_e / p_.Delta + s_.beta_hat);
   o.psi_d = wrap_to_pi(psi_d);
   o.psi_d_unwrapped = unwrap_near(psi_d, s_.psi_d_unwrapped);
 
@@ -45,9 +54,10 @@ IalosOutput Ialos::evaluate(const Measurement& m) const {
   return o;
 }
 
-void Ialos::advance(const IalosOutput& out, double h) {
-  s_.theta += h * out.theta_dot;        // eq. (19), forward Euler
-  s_.beta_hat += h * out.beta_hat_dot;  // eq. (18), forward Euler
+void Ialos::advance(const IalosOutput& out, double h, bool freeze_beta) {
+  s_.theta += h * out.theta_dot;                          // eq. (19), forward Euler
+  if (!freeze_beta) s_.beta_hat += h * out.beta_hat_dot;  // eq. (18), forward Euler
+  if (p_.beta_max > 0.0) s_.beta_hat = clamp(s_.beta_hat, -p_.beta_max, p_.beta_max);
   s_.psi_d_unwrapped = out.psi_d_unwrapped;
 }
 

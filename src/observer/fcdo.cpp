@@ -31,6 +31,13 @@ Fcdo::Fcdo(const VesselParams& nominal, FcdoParams p) : m_(nominal), p_(p) {
   require(p_.gamma > 0.0 && p_.gamma < 1.0, "gamma", "a number in (0, 1)");
   require(std::isfinite(p_.boundary_layer) && p_.boundary_layer >= 0.0, "fcdo_boundary_layer",
           "a finite number >= 0");
+  require(std::isfinite(p_.power_layer_slope) && p_.power_layer_slope >= 0.0,
+          "fcdo power layer slope", "a finite number >= 0");
+  // The power term's secant slope D2 |p|^(gamma - 1) equals the layer's slope s at
+  // |p| = (D2 / s)^(1 / (1 - gamma)): the line meets the power curve there (continuous gain).
+  if (p_.power_layer_slope > 0.0)
+    for (int i = 0; i < 3; ++i)
+      power_layer_[i] = std::pow(p_.D2[i] / p_.power_layer_slope, 1.0 / (1.0 - p_.gamma));
 }
 
 void Fcdo::check_period(const FcdoParams& p, double h) {
@@ -38,7 +45,7 @@ void Fcdo::check_period(const FcdoParams& p, double h) {
     // h D1 < 1 keeps (1 - h D1) p_tilde of the same sign: the chattering band of
     // docs/equations.md holds. Inside a boundary layer the observer is linear with gain
     // D1 + d_bar / bl, and the same bound keeps its Euler step monotone.
-    double k = p.D1[i];
+    double k = p.D1[i] + p.power_layer_slope;
     if (p.boundary_layer > 0.0) k += p.d_bar[i] / p.boundary_layer;
     if (!(h * k < 1.0))
       throw std::invalid_argument(
@@ -58,7 +65,9 @@ double Fcdo::gain(int axis, double pt) const {
   // D1 p + D2 |p|^gamma sign(p) + d_bar sign(p), eq. (29) with a minus sign.
   const double sw = p_.boundary_layer > 0.0 ? clamp(pt / p_.boundary_layer, -1.0, 1.0)
                                             : sign(pt);  // errata: documented option
-  return p_.D1[axis] * pt + p_.D2[axis] * sig_pow(pt, p_.gamma) + p_.d_bar[axis] * sw;
+  const double power = std::abs(pt) < power_layer_[axis] ? p_.power_layer_slope * pt
+                                                         : p_.D2[axis] * sig_pow(pt, p_.gamma);
+  return p_.D1[axis] * pt + power + p_.d_bar[axis] * sw;
 }
 
 FcdoEstimate Fcdo::estimate(double u, double v, double r) const {

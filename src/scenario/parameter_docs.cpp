@@ -14,7 +14,10 @@ class TableWriter {
   void number(const char* key, double& v, Range range, const char* unit, const char* doc) {
     std::ostringstream d;
     d.precision(12);
-    d << v;
+    if (is_auto(v))
+      d << "auto";
+    else
+      d << v;
     row(key, d.str(), unit && *unit ? unit : "-", range.describe(), doc);
   }
   void integer(const char* key, int& v, int lo, int hi, const char* doc) {

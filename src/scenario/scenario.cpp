@@ -669,8 +669,7 @@ Scenario load_scenario(const std::string& name_or_file, const std::vector<std::s
   throw ScenarioError({{name_or_file, 0, 0, "", msg}});
 }
 
-std::unique_ptr<Controller> make_controller(const Scenario& s, const std::string& type_override) {
-  const std::string type = type_override.empty() ? s.controller.type : type_override;
+ControllerContext controller_context(const Scenario& s) {
   ControllerContext ctx;
   ctx.path = s.path;
   ctx.route = s.route;
@@ -679,6 +678,12 @@ std::unique_ptr<Controller> make_controller(const Scenario& s, const std::string
   ctx.control_period = s.loop.control_period;
   ctx.u_d = s.controller.u_d;
   ctx.speed = s.controller.speed;
+  return ctx;
+}
+
+std::unique_ptr<Controller> make_controller(const Scenario& s, const std::string& type_override) {
+  const std::string type = type_override.empty() ? s.controller.type : type_override;
+  const ControllerContext ctx = controller_context(s);
   // A controller refuses gains that do not fit together or the period (std::invalid_argument,
   // naming the gain): reported like every other input error, with the file and the section.
   try {

@@ -112,6 +112,10 @@ void MapReader::read_number(const char* key, double& out, Range range, const cha
   if (refuse_empty(key, range.describe() + u)) return;
   const YAML::Node n = node(key);
   if (!n.IsDefined()) return;
+  if (range.auto_ok && n.IsScalar() && n.Scalar() == "auto") {
+    out = kAuto;  // derived from the vessel at construction (docs/equations.md, "Profiles")
+    return;
+  }
   double v;
   if (!scalar_number(n, key_path(key), ctx_, v)) return;
   if (!range.contains(v)) {
@@ -186,7 +190,7 @@ void MapReader::read_text(const char* key, std::string& out, const char*) {
 void MapReader::number(const char* key, double& out, Range range, const char* unit,
                        const char* doc) {
   read_number(key, out, range, unit, doc);
-  ctx_.record({key_path(key), ScenarioKey::Kind::number, out, {}});
+  ctx_.record({key_path(key), ScenarioKey::Kind::number, out, is_auto(out) ? "auto" : ""});
 }
 
 void MapReader::integer(const char* key, int& out, int lo, int hi, const char* doc) {

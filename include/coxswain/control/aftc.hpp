@@ -36,17 +36,23 @@
 
 namespace coxswain {
 
-/// Parameters with the paper's names; defaults are the Sec. 6.1.1 values where the paper gives
-/// them, otherwise the choices of docs/equations.md ("Choices where the paper is silent").
+/// Parameters with the paper's names. Two profiles (docs/equations.md, "Profiles"):
+/// - `paper`: the published laws; every `auto` value is the Sec. 6.1.1 value (or the choice of
+///   docs/equations.md where the paper is silent) and every mechanism beyond the paper is off;
+/// - `robust` (the default): the same laws with the named mechanisms below switched on, and every
+///   `auto` gain derived from the vessel, the path speed and h (resolve_aftc_params()).
+/// A number given explicitly always wins over its rule, in both profiles.
 struct AftcParams {
+  std::string profile = "robust";  // "robust" | "paper"
+
   // Guidance, eqs. (17)-(19).
-  double k_beta = 6.0;  // sideslip adaptation gain (1/s), eq. (18)
-  double Delta = 10.0;  // look-ahead distance (m), eq. (17)
-  double k_s = 10.0;    // along-track gain (1/s), eq. (19)
+  double k_beta = kAuto;  // sideslip adaptation gain (1/s), eq. (18); paper 6
+  double Delta = kAuto;   // look-ahead distance (m), eq. (17); paper 10
+  double k_s = 10.0;      // along-track gain (1/s), eq. (19)
 
   // Yaw, eqs. (38), (51)-(54).
-  double k_psi = 12.0;      // heading error gain (1/s), eq. (38)
-  double k_r = 10.0;        // yaw-rate error gain (N m s), eq. (54)
+  double k_psi = kAuto;     // heading error gain (1/s), eq. (38); paper 12
+  double k_r = kAuto;       // yaw-rate error gain (N m s), eq. (54); paper 10
   double c_r = 0.83;        // network gain, eqs. (51), (54)
   double sigma_r = 0.001;   // leakage of Theta_r_hat (1/s), eq. (51)
   double k_zeta_r = 0.01;   // auxiliary gain in the yaw law (1/(kg m^2 s)), eq. (54)
@@ -55,7 +61,7 @@ struct AftcParams {
   double eps_r = 0.01;      // eps of S(zeta_r) (N m s), eq. (53)
 
   // Surge, eqs. (55), (64)-(67).
-  double k_u = 25.0;        // surge error gain (N s/m), eq. (67)
+  double k_u = kAuto;       // surge error gain (N s/m), eq. (67); paper 25
   double c_u = 0.95;        // network gain, eqs. (64), (67)
   double sigma_u = 0.001;   // leakage of Theta_u_hat (1/s), eq. (64)
   double k_zeta_u = 0.01;   // auxiliary gain in the surge law (1/(kg s)), eq. (67)
@@ -66,14 +72,27 @@ struct AftcParams {
   // Initial estimates.
   double Theta_r_hat0 = 0.0;  // Theta_r_hat(0) >= 0, eq. (51): no prior knowledge of deviation
   double Theta_u_hat0 = 0.0;  // Theta_u_hat(0) >= 0, eq. (64)
-  // Beyond the paper: upper bounds of Theta_r_hat, Theta_u_hat (projection); 0 = none (paper).
-  double Theta_r_max = 0.0;
-  double Theta_u_max = 0.0;
-  double beta_hat0 = 0.0;  // beta_hat(0) (rad), eq. (18)
+  double beta_hat0 = 0.0;     // beta_hat(0) (rad), eq. (18)
 
-  Td3Params td3;    // iota1, a1, a2, a3 of eq. (47)
-  Td2Params td2;    // iota2, a4, a5 of eq. (48)
-  FcdoParams fcdo;  // D1, D2, gamma, d_bar, boundary layer of eqs. (28)-(29)
+  Td3Params td3{kAuto, 1.0, 3.0, 3.0};  // iota1 (paper 20), a1, a2, a3 of eq. (47)
+  Td2Params td2{kAuto, 1.0, 2.0};       // iota2 (paper 20), a4, a5 of eq. (48)
+  // D1 (paper 10), D2, gamma, d_bar (paper 20, 5, 7), boundary layer (paper 0 = sign) of (28)-(29)
+  FcdoParams fcdo{{kAuto, kAuto, kAuto}, {2.0, 2.0, 2.0}, 0.6, {kAuto, kAuto, kAuto}, kAuto};
+
+  // Mechanisms beyond the paper (robust profile), each 0 / "off" in the paper profile.
+  // Numbers: 0 = off; switches: "auto" (= on in robust, off in paper), "on", "off".
+  double beta_hat_max = kAuto;                  // projection of beta_hat onto [-max, max] (rad)
+  std::string beta_windup_guard = "auto";       // beta_hat frozen far from the path / saturated
+  std::string sideslip_compensation = "auto";   // psi_d corrected by the measured sideslip
+  double cross_term_length = kAuto;             // Lambda of the scaled cross term (m)
+  double r_d_max = kAuto;                       // bound of the virtual yaw rate r_d (rad/s)
+  double Theta_r_max = kAuto;                   // projection bound of Theta_r_hat
+  double Theta_u_max = kAuto;                   // projection bound of Theta_u_hat
+  double nn_gain_max_r = kAuto;                 // bound of c_r Theta_r_hat phi_r^2 (1/s)
+  double nn_gain_max_u = kAuto;                 // bound of c_u Theta_u_hat phi_u^2 (1/s)
+  std::string conditional_adaptation = "auto";  // Theta_hats do not grow while saturated
+  double turn_slowdown = kAuto;                 // u_d reduced by this share at psi_tilde = pi
+  std::string fcdo_power_layer = "auto";        // FCDO power term linear near p_tilde = 0
 
   // Options and ablation switches.
   std::string beta_source = "estimate";  // beta in delta (eq. 24): "estimate" | "measured"
@@ -82,23 +101,35 @@ struct AftcParams {
   bool finite_time_aux = true;           // false: k_zeta0 terms dropped (linear auxiliary systems)
   std::string differentiator = "td";     // "td" (eqs. 47-48) | "first_order" (ablation)
   double filter_time_constant = 0.05;    // T of the first-order replacement (s), >= h
+
+  /// The paper profile with every value resolved: exactly the published laws (Sec. 6.1.1).
+  static AftcParams paper();
 };
+
+/// True when a resolved switch is on ("on" or "true").
+inline bool switch_on(const std::string& s) {
+  return s == "on" || s == "true";
+}
 
 template <class V>
 void visit_params(V& v, AftcParams& p) {
   const Range pos = Range::positive(), nonneg = Range::nonnegative();
-  v.number("k_beta", p.k_beta, pos, "1/s", "sideslip adaptation gain, eq. (18)");
-  v.number("Delta", p.Delta, pos, "m", "look-ahead distance, eq. (17)");
+  const Range pos_a = pos.or_auto(), nonneg_a = nonneg.or_auto();
+  const auto sw = {"auto", "on", "off", "true", "false"};
+  v.choice("profile", p.profile, {"robust", "paper"},
+           "robust: mechanisms beyond the paper on, auto gains from the vessel; paper: Sec. 6.1.1");
+  v.number("k_beta", p.k_beta, pos_a, "1/s", "sideslip adaptation gain, eq. (18)");
+  v.number("Delta", p.Delta, pos_a, "m", "look-ahead distance, eq. (17)");
   v.number("k_s", p.k_s, pos, "1/s", "along-track gain of the path variable, eq. (19)");
-  v.number("k_psi", p.k_psi, pos, "1/s", "heading error gain, eq. (38)");
-  v.number("k_r", p.k_r, pos, "N m s", "yaw-rate error gain, eq. (54)");
+  v.number("k_psi", p.k_psi, pos_a, "1/s", "heading error gain, eq. (38)");
+  v.number("k_r", p.k_r, pos_a, "N m s", "yaw-rate error gain, eq. (54)");
   v.number("c_r", p.c_r, pos, "-", "yaw network gain, eqs. (51), (54)");
   v.number("sigma_r", p.sigma_r, nonneg, "1/s", "leakage of Theta_r_hat, eq. (51)");
   v.number("k_zeta_r", p.k_zeta_r, nonneg, "1/(kg m^2 s)", "auxiliary gain in the yaw law, (54)");
   v.number("k_zeta_r1", p.k_zeta_r1, pos, "1/s", "linear decay of zeta_r, eq. (52)");
   v.number("k_zeta_r0", p.k_zeta_r0, nonneg, "(N m)^0.5/s^0.5",
            "square-root (finite-time) gain of zeta_r, eq. (52)");
-  v.number("k_u", p.k_u, pos, "N s/m", "surge error gain, eq. (67)");
+  v.number("k_u", p.k_u, pos_a, "N s/m", "surge error gain, eq. (67)");
   v.number("c_u", p.c_u, pos, "-", "surge network gain, eqs. (64), (67)");
   v.number("sigma_u", p.sigma_u, nonneg, "1/s", "leakage of Theta_u_hat, eq. (64)");
   v.number("k_zeta_u", p.k_zeta_u, nonneg, "1/(kg s)", "auxiliary gain in the surge law, (67)");
@@ -110,30 +141,52 @@ void visit_params(V& v, AftcParams& p) {
   v.number("eps_u", p.eps_u, pos, "N s", "smoothing width of S(zeta_u), eq. (66)");
   v.number("Theta_r_hat0", p.Theta_r_hat0, nonneg, "-", "initial Theta_r_hat, eq. (51)");
   v.number("Theta_u_hat0", p.Theta_u_hat0, nonneg, "-", "initial Theta_u_hat, eq. (64)");
-  v.number("Theta_r_max", p.Theta_r_max, nonneg, "-",
-           "beyond the paper: projection bound of Theta_r_hat (0 = none)");
-  v.number("Theta_u_max", p.Theta_u_max, nonneg, "-",
-           "beyond the paper: projection bound of Theta_u_hat (0 = none)");
   v.number("beta_hat0", p.beta_hat0, Range::open(-1.5707963267948966, 1.5707963267948966), "rad",
            "initial sideslip estimate, eq. (18)");
-  v.number("iota1", p.td3.iota, pos, "rad/s", "bandwidth of the third-order TD, eq. (47)");
+  v.number("iota1", p.td3.iota, pos_a, "rad/s", "bandwidth of the third-order TD, eq. (47)");
   v.number("a1", p.td3.a1, pos, "-", "TD3 coefficient, eq. (47); a3 a2 > a1");
   v.number("a2", p.td3.a2, pos, "-", "TD3 coefficient, eq. (47)");
   v.number("a3", p.td3.a3, pos, "-", "TD3 coefficient, eq. (47)");
-  v.number("iota2", p.td2.iota, pos, "rad/s", "bandwidth of the second-order TD, eq. (48)");
+  v.number("iota2", p.td2.iota, pos_a, "rad/s", "bandwidth of the second-order TD, eq. (48)");
   v.number("a4", p.td2.a4, pos, "-", "TD2 coefficient, eq. (48)");
   v.number("a5", p.td2.a5, pos, "-", "TD2 coefficient, eq. (48)");
-  v.number("D1_u", p.fcdo.D1[0], pos, "1/s", "FCDO linear gain, surge, eq. (28)");
-  v.number("D1_v", p.fcdo.D1[1], pos, "1/s", "FCDO linear gain, sway, eq. (28)");
-  v.number("D1_r", p.fcdo.D1[2], pos, "1/s", "FCDO linear gain, yaw, eq. (28)");
+  v.number("D1_u", p.fcdo.D1[0], pos_a, "1/s", "FCDO linear gain, surge, eq. (28)");
+  v.number("D1_v", p.fcdo.D1[1], pos_a, "1/s", "FCDO linear gain, sway, eq. (28)");
+  v.number("D1_r", p.fcdo.D1[2], pos_a, "1/s", "FCDO linear gain, yaw, eq. (28)");
   v.number("D2_u", p.fcdo.D2[0], pos, "N^0.4/s^0.6", "FCDO power gain, surge, eq. (28)");
   v.number("D2_v", p.fcdo.D2[1], pos, "N^0.4/s^0.6", "FCDO power gain, sway, eq. (28)");
   v.number("D2_r", p.fcdo.D2[2], pos, "(N m)^0.4/s^0.6", "FCDO power gain, yaw, eq. (28)");
-  v.number("d_bar_u", p.fcdo.d_bar[0], nonneg, "N", "FCDO sign gain (bound), surge, eq. (28)");
-  v.number("d_bar_v", p.fcdo.d_bar[1], nonneg, "N", "FCDO sign gain (bound), sway, eq. (28)");
-  v.number("d_bar_r", p.fcdo.d_bar[2], nonneg, "N m", "FCDO sign gain (bound), yaw, eq. (28)");
-  v.number("fcdo_boundary_layer", p.fcdo.boundary_layer, nonneg, "N s",
+  v.number("d_bar_u", p.fcdo.d_bar[0], nonneg_a, "N", "FCDO sign gain (bound), surge, eq. (28)");
+  v.number("d_bar_v", p.fcdo.d_bar[1], nonneg_a, "N", "FCDO sign gain (bound), sway, eq. (28)");
+  v.number("d_bar_r", p.fcdo.d_bar[2], nonneg_a, "N m", "FCDO sign gain (bound), yaw, eq. (28)");
+  v.number("fcdo_boundary_layer", p.fcdo.boundary_layer, nonneg_a, "N s",
            "0: the paper's sign(); > 0: sign replaced by a linear layer of this width (errata)");
+  v.number("beta_hat_max", p.beta_hat_max, nonneg_a, "rad",
+           "robust: projection of beta_hat (eq. 18) onto [-max, max]; 0 = none");
+  v.choice("beta_windup_guard", p.beta_windup_guard, sw,
+           "robust: eq. (18) frozen while |y_e| > Delta or the yaw input saturates");
+  v.choice("sideslip_compensation", p.sideslip_compensation, sw,
+           "robust: psi_d of eq. (17) corrected by the measured sideslip atan(v / u)");
+  v.number(
+      "cross_term_length", p.cross_term_length, nonneg_a, "m",
+      "robust: vartheta of eq. (38) divided by Lambda^2 + y_e^2 (V1 = ln(1 + y_e^2/Lambda^2)/2); "
+      "0 = paper's");
+  v.number("r_d_max", p.r_d_max, nonneg_a, "rad/s",
+           "robust: bound of the virtual yaw rate r_d of eq. (38); 0 = none");
+  v.number("Theta_r_max", p.Theta_r_max, nonneg_a, "-",
+           "robust: projection bound of Theta_r_hat, eq. (51); 0 = none");
+  v.number("Theta_u_max", p.Theta_u_max, nonneg_a, "-",
+           "robust: projection bound of Theta_u_hat, eq. (64); 0 = none");
+  v.number("nn_gain_max_r", p.nn_gain_max_r, nonneg_a, "1/s",
+           "robust: bound of the network gain c_r Theta_r_hat phi_r^2 in eq. (54); 0 = none");
+  v.number("nn_gain_max_u", p.nn_gain_max_u, nonneg_a, "1/s",
+           "robust: bound of the network gain c_u Theta_u_hat phi_u^2 in eq. (67); 0 = none");
+  v.choice("conditional_adaptation", p.conditional_adaptation, sw,
+           "robust: eqs. (51), (64) only leak while their input saturates");
+  v.number("turn_slowdown", p.turn_slowdown, Range{0.0, 1.0, false, true}.or_auto(), "-",
+           "robust: u_d scaled by 1 - s (1 - cos psi_tilde) / 2 in eq. (55); 0 = none");
+  v.choice("fcdo_power_layer", p.fcdo_power_layer, sw,
+           "robust: the power term of eq. (29) linear near 0 (slope 0.4 / h), no limit cycle");
   v.choice("beta_source", p.beta_source, {"estimate", "measured"},
            "beta in delta of eq. (24): the IALOS estimate or atan2(v, u) of the measurement");
   v.flag("use_fcdo", p.use_fcdo, "ablation: FCDO on/off (off: d_hat = 0)");
@@ -146,8 +199,14 @@ void visit_params(V& v, AftcParams& p) {
            "time constant of the first-order replacement of the TDs; >= control period");
 }
 
+/// Every `auto` value replaced by its rule and every "auto" switch by "on" / "off", for the
+/// profile of p and the vessel of ctx (src/control/aftc_gains.cpp; docs/equations.md,
+/// "Gains from the vessel"). Values given explicitly are kept. Pure function.
+AftcParams resolve_aftc_params(const AftcParams& p, const ControllerContext& ctx);
+
 /// Throws std::invalid_argument naming the first field outside its range (the ranges of
-/// visit_params), an unknown choice, or TD coefficients that are not Hurwitz (a3 a2 <= a1).
+/// visit_params; `auto` admitted where documented), an unknown choice, or TD coefficients that are
+/// not Hurwitz (a3 a2 <= a1).
 void validate(const AftcParams& p);
 
 /// Every state the controller integrates. Only the differentiator selected by `differentiator`
@@ -180,6 +239,7 @@ struct AftcStep {
   double r_d = 0.0;        // eq. (38)
   double r_d_dot = 0.0;    // eq. (49)
   double r_tilde = 0.0;    // eq. (37)
+  double u_d = 0.0;        // desired surge speed used (u_d, or reduced by turn_slowdown)
   double u_tilde = 0.0;    // eq. (55)
   double phi_r = 0.0;      // eq. (45)
   double phi_u = 0.0;      // eq. (61)
@@ -237,6 +297,7 @@ class AftcController final : public Controller {
 
   AftcParams params_;
   BetaSource beta_source_;
+  bool beta_guard_ = false;  // robust: beta_windup_guard resolved on
   Differentiator differentiator_;
   Ialos ialos_;
   TrackingDifferentiator3 td3_;

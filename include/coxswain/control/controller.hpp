@@ -26,6 +26,8 @@ struct ControllerContext {
                                  // without a speed of their own (route.leg_speed)
   SpeedParams speed;             // corner slow-down and ramps along a waypoint path
                                  // (guidance/speed_profile.hpp); u_d constant elsewhere
+  double vessel_length = 0.0;    // length overall (m), for gains derived from the vessel; 0 =
+                                 // unknown (then 4 sqrt(m33 / m11), docs/equations.md)
 };
 
 /// Guidance quantities every controller reports, so that metrics compare like with like.

@@ -14,11 +14,19 @@
 
 namespace coxswain {
 
+/// The value of a gain left to its derivation rule ("auto" in scenarios and --set): a quiet NaN,
+/// so that it cannot pass for a number anywhere a resolved value is expected.
+inline constexpr double kAuto = std::numeric_limits<double>::quiet_NaN();
+inline bool is_auto(double x) {
+  return std::isnan(x);
+}
+
 /// An interval of admissible values; open or closed at each end.
 struct Range {
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
   bool lo_open = true, hi_open = true;
+  bool auto_ok = false;  // the value may be kAuto: derived at construction (robust gains)
 
   static Range any() { return {}; }
   static Range positive() { return {0.0, INFINITY, true, true}; }      // (0, inf)
@@ -27,13 +35,21 @@ struct Range {
   static Range open(double a, double b) { return {a, b, true, true}; }
   static Range above(double a) { return {a, INFINITY, true, true}; }  // (a, inf)
 
+  /// The same interval, also admitting kAuto ("auto" in scenarios).
+  Range or_auto() const {
+    Range r = *this;
+    r.auto_ok = true;
+    return r;
+  }
+
   bool contains(double x) const {
+    if (auto_ok && std::isnan(x)) return true;
     if (!std::isfinite(x)) return false;
     const bool lo_ok = lo_open ? x > lo : x >= lo;
     const bool hi_ok = hi_open ? x < hi : x <= hi;
     return lo_ok && hi_ok;
   }
-  /// "a number > 0", "a number in [0, 1]", ...
+  /// "a number > 0", "a number in [0, 1]", ... (", or auto" when auto_ok)
   std::string describe() const;
 };
 

@@ -18,6 +18,10 @@ struct IalosParams {
   double Delta = 10.0;  // look-ahead distance Delta (m), > 0, eq. (17)
   double k_beta = 6.0;  // sideslip adaptation gain k_beta (1/s), > 0, eq. (18)
   double k_s = 10.0;    // along-track gain k_s (1/s), > 0, eq. (19)
+  // Beyond the paper (AFTC's robust profile, docs/equations.md); the defaults are the paper's law.
+  double beta_max = 0.0;             // > 0: beta_hat projected onto [-beta_max, beta_max]; 0 none
+  bool compensate_sideslip = false;  // psi_d -= beta_m, the measured sideslip (clamped)
+  double speed_floor = 0.0;          // |u| floor of beta_m = atan(v / max(|u|, floor)) (m/s)
 };
 
 struct IalosState {
@@ -40,6 +44,7 @@ struct IalosOutput {
   double beta_hat_dot = 0.0;     // eq. (18) (rad/s)
   double U = 0.0;                // speed sqrt(u^2 + v^2) (m/s)
   double los_norm = 1.0;         // sqrt(Delta^2 + (y_e + Delta beta_hat)^2) (m), eqs. (18)-(25)
+  double beta_m = 0.0;           // measured sideslip subtracted from psi_d (0 unless compensated)
 };
 
 class Ialos {
@@ -53,8 +58,9 @@ class Ialos {
   /// Outputs from the current states (no side effect).
   IalosOutput evaluate(const Measurement& m) const;
   /// Forward-Euler update of (theta, beta_hat) with the rates of `out`, and records
-  /// out.psi_d_unwrapped as the next unwrapping reference.
-  void advance(const IalosOutput& out, double h);
+  /// out.psi_d_unwrapped as the next unwrapping reference. freeze_beta keeps beta_hat (the windup
+  /// guard of the robust profile); with beta_max > 0, beta_hat is projected onto the interval.
+  void advance(const IalosOutput& out, double h, bool freeze_beta = false);
   /// evaluate(), then advance().
   IalosOutput step(const Measurement& m, double h) {
     const IalosOutput o = evaluate(m);

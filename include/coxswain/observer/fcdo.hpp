@@ -30,6 +30,10 @@ struct FcdoParams {
   double gamma = 0.6;                           // power 0 < gamma < 1 (Sec. 6.1.1)
   std::array<double, 3> d_bar{20.0, 5.0, 7.0};  // sign gain = disturbance bound (N, N, N m), >= 0
   double boundary_layer = 0.0;  // 0: the paper's sign(); > 0: clamp(p_tilde / bl) (N s)
+  /// 0: the paper's power term. > 0 (robust profile): D2 |p|^gamma sign(p) replaced, where its
+  /// secant slope exceeds this value (1/s), by the line of this slope; the infinite slope at 0 is
+  /// what makes the Euler-sampled observer cycle at the control rate (docs/equations.md).
+  double power_layer_slope = 0.0;
 };
 
 /// p_hat = estimate of p = M nu (N s, N s, N m s).
@@ -48,7 +52,8 @@ class Fcdo {
   Fcdo(const VesselParams& nominal, FcdoParams p);
 
   /// Throws std::invalid_argument when forward Euler at period h would not keep the observer
-  /// well behaved: h D1 < 1 per axis, and with a boundary layer h (D1 + d_bar / bl) < 1.
+  /// well behaved: h D1 < 1 per axis, and with a boundary layer h (D1 + d_bar / bl) < 1 (plus the
+  /// power layer's slope when it is on).
   static void check_period(const FcdoParams& p, double h);
 
   /// p_hat = M nu: p_tilde = 0, d_hat = 0.
@@ -82,6 +87,7 @@ class Fcdo {
 
   VesselParams m_;
   FcdoParams p_;
+  std::array<double, 3> power_layer_{0.0, 0.0, 0.0};  // |p_tilde| below which the layer is linear
   FcdoState s_;
 };
 

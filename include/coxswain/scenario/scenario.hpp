@@ -42,7 +42,7 @@ struct ScenarioKey {
   std::string key;  // dotted key path, e.g. "vessel.m11", "initial_state.psi_deg"
   Kind kind = Kind::number;
   double number = 0.0;  // number and integer (in the key's unit: degrees for *_deg); flag: 0 or 1
-  std::string text;     // choice and text
+  std::string text;     // choice and text; "auto" for a number left to its rule (number NaN)
 };
 
 struct Scenario {
@@ -88,6 +88,10 @@ std::vector<std::string> shipped_scenarios();
 const char* shipped_file_text(const std::string& relative_path);
 /// YAML text of a shipped scenario, or nullptr.
 const char* shipped_scenario_text(const std::string& name);
+
+/// What the scenario's controller knows besides its measurements: path, route, nominal model,
+/// limits, control period, u_d.
+ControllerContext controller_context(const Scenario& s);
 
 /// Builds the scenario's controller (or `type_override` if not empty) from what a vessel's
 /// computer knows: the path, the nominal model, its limits, its period. Never the truth.

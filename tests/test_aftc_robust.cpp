@@ -1,0 +1,277 @@
+// AFTC's robust profile (docs/equations.md, "The robust profile, mechanism by mechanism"): the gain
+// rules against hand-computed values, each mechanism on its own, and closed-loop facts the paper's
+// laws do not have (no equilibrium far from the path).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "coxswain/control/aftc.hpp"
+#include "coxswain/control/single_parameter_nn.hpp"
+#include "coxswain/core/math.hpp"
+#include "coxswain/guidance/ialos.hpp"
+#include "coxswain/observer/fcdo.hpp"
+#include "coxswain/sim/closed_loop.hpp"
+
+using namespace coxswain;
+
+namespace {
+
+constexpr double kLine = 0.7853981633974483;  // straight path heading (rad)
+
+ControllerContext context(double h = 0.01) {
+  ControllerContext ctx;  // paper-usv nominal model, limits +-400 N, +-200 N m, u_d = 1 m/s
+  ctx.path = StraightLine{0.0, 0.0, kLine};
+  ctx.control_period = h;
+  return ctx;
+}
+
+/// A closed-loop run of `p` on the 45-degree line from a start `offset` m to the left of the
+/// path's origin with heading `heading` (rad, relative to the path), at rest, no disturbance.
+RunResult far_start(const AftcParams& p, double offset, double heading, double duration) {
+  ControllerContext ctx = context();
+  PlantTruth truth;
+  ctx.limits = truth.limits;
+  AftcController c(ctx, p);
+  LoopConfig cfg;
+  cfg.duration = duration;
+  cfg.control_period = ctx.control_period;
+  cfg.metrics.tail_start = 0.8 * duration;
+  const double nx = -std::sin(kLine), ny = std::cos(kLine);  // left normal of the path
+  const VesselState s0{-offset * nx, -offset * ny, kLine + heading, 0.0, 0.0, 0.0};
+  return simulate(cfg, truth, s0, c, nullptr, nullptr);
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ profiles and gain rules
+
+TEST(AftcProfiles, PaperProfileResolvesToSec611Values) {
+  const AftcParams p = AftcParams::paper();
+  EXPECT_EQ(p.k_beta, 6.0);
+  EXPECT_EQ(p.Delta, 10.0);
+  EXPECT_EQ(p.k_psi, 12.0);
+  EXPECT_EQ(p.k_r, 10.0);
+  EXPECT_EQ(p.k_u, 25.0);
+  EXPECT_EQ(p.td3.iota, 20.0);
+  EXPECT_EQ(p.td2.iota, 20.0);
+  EXPECT_EQ(p.fcdo.D1[0], 10.0);
+  EXPECT_EQ(p.fcdo.d_bar[0], 20.0);
+  EXPECT_EQ(p.fcdo.d_bar[1], 5.0);
+  EXPECT_EQ(p.fcdo.d_bar[2], 7.0);
+  EXPECT_EQ(p.fcdo.boundary_layer, 0.0);
+  EXPECT_EQ(p.fcdo.power_layer_slope, 0.0);
+  for (double x : {p.beta_hat_max, p.cross_term_length, p.r_d_max, p.Theta_r_max, p.Theta_u_max,
+                   p.nn_gain_max_r, p.nn_gain_max_u, p.turn_slowdown})
+    EXPECT_EQ(x, 0.0);
+  for (const std::string& s :
+       {p.beta_windup_guard, p.sideslip_compensation, p.conditional_adaptation, p.fcdo_power_layer})
+    EXPECT_EQ(s, "off");
+}
+
+TEST(AftcProfiles, RobustGainsFollowTheDocumentedRules) {
+  // paper-usv: m11 200, m22 250, m33 80, d22 100, d33 50; u_d 1 m/s; h 0.01 s; +-400 N, +-200 N m.
+  const AftcParams p = resolve_aftc_params(AftcParams{}, context());
+  const double L = 4.0 * std::sqrt(80.0 / 200.0);         // 2.530 m
+  const double Delta = std::max(2.5 * L, 4.0 * 80 / 50);  // 6.4 m (the yaw time constant wins)
+  EXPECT_DOUBLE_EQ(p.Delta, Delta);
+  EXPECT_DOUBLE_EQ(p.k_psi, 3.0 / 6.4);
+  EXPECT_DOUBLE_EQ(p.k_r, 3.0 * (3.0 / 6.4) * 80.0);
+  EXPECT_DOUBLE_EQ(p.k_u, (3.0 / 6.4) * 200.0);
+  EXPECT_DOUBLE_EQ(p.k_beta, 1.0 / (4.0 * 6.4 * 6.4));
+  EXPECT_DOUBLE_EQ(p.cross_term_length, 6.4);
+  EXPECT_DOUBLE_EQ(p.r_d_max, std::tan(0.5) * 100.0 / 200.0);  // the sideslip bound is tightest
+  EXPECT_DOUBLE_EQ(p.nn_gain_max_r, 3.0 * 3.0 / 6.4);          // omega_r < 1/h - omega_r - k_psi
+  EXPECT_DOUBLE_EQ(p.Theta_r_max, p.nn_gain_max_r / 0.83);
+  EXPECT_EQ(p.td3.iota, 20.0);  // 0.2 / h capped at the paper's 20
+  EXPECT_EQ(p.fcdo.D1[2], 10.0);
+  EXPECT_DOUBLE_EQ(p.fcdo.d_bar[0], 20.0);                     // 5 % of 400 N
+  EXPECT_DOUBLE_EQ(p.fcdo.d_bar[2], 10.0);                     // 5 % of 200 N m
+  EXPECT_DOUBLE_EQ(p.fcdo.boundary_layer, 0.01 * 20.0 / 0.4);  // h (D1 + d_bar / bl) = 0.5
+  EXPECT_DOUBLE_EQ(p.fcdo.power_layer_slope, 0.4 / 0.01);
+  EXPECT_EQ(p.turn_slowdown, 0.3);
+  EXPECT_EQ(p.beta_windup_guard, "on");
+  EXPECT_EQ(p.conditional_adaptation, "on");
+  EXPECT_NO_THROW(validate(p));
+}
+
+TEST(AftcProfiles, FiltersScaleWithTheControlPeriod) {
+  const AftcParams p = resolve_aftc_params(AftcParams{}, context(0.05));
+  EXPECT_DOUBLE_EQ(p.td3.iota, 4.0);  // iota h = 0.2
+  EXPECT_DOUBLE_EQ(p.td2.iota, 4.0);
+  EXPECT_DOUBLE_EQ(p.fcdo.D1[0], 2.0);  // D1 h = 0.1
+  EXPECT_NO_THROW(AftcController(context(0.05), AftcParams{}));
+  // At h = 0.2 s the paper's fixed gains are refused (iota1 h = 4); the derived ones build.
+  EXPECT_NO_THROW(AftcController(context(0.2), AftcParams{}));
+  EXPECT_THROW(AftcController(context(0.2), AftcParams::paper()), std::invalid_argument);
+}
+
+TEST(AftcProfiles, ExplicitValuesWinOverTheirRule) {
+  AftcParams in;
+  in.Delta = 12.0;
+  in.r_d_max = 0.0;  // a mechanism switched off by its number
+  in.conditional_adaptation = "off";
+  const AftcParams p = resolve_aftc_params(in, context());
+  EXPECT_EQ(p.Delta, 12.0);
+  EXPECT_DOUBLE_EQ(p.k_psi, 3.0 / 12.0);  // derived from the given Delta
+  EXPECT_EQ(p.r_d_max, 0.0);
+  EXPECT_EQ(p.conditional_adaptation, "off");
+  AftcParams pin = AftcParams::paper();
+  pin.profile = "paper";
+  pin.k_psi = 2.0;
+  EXPECT_EQ(resolve_aftc_params(pin, context()).k_psi, 2.0);
+}
+
+TEST(AftcProfiles, VesselLengthSetsTheLookAhead) {
+  ControllerContext ctx = context();
+  ctx.vessel_length = 10.0;
+  EXPECT_DOUBLE_EQ(resolve_aftc_params(AftcParams{}, ctx).Delta, 25.0);  // 2.5 L > 6.4 m
+}
+
+// ------------------------------------------------------------------ guidance mechanisms
+
+TEST(AftcRobustGuidance, BetaHatStaysInItsInterval) {
+  // Far from the path eq. (18) drives beta_hat towards U Delta y_e / norm (about 10 here): the
+  // paper's estimate leaves any "small beta"; the projection holds it at beta_max.
+  const Path path = StraightLine{0.0, 0.0, 0.0};
+  Ialos paper(path, {10.0, 6.0, 10.0});
+  Ialos robust(path, {10.0, 6.0, 10.0, 0.5});
+  paper.reset(0.0, 0.0, 0.0);
+  robust.reset(0.0, 0.0, 0.0);
+  const Measurement m{0.0, 0.0, 200.0, 0.0, 1.0, 0.0, 0.0};  // 200 m off, cruising at 1 m/s
+  for (int k = 0; k < 500; ++k) {
+    paper.step(m, 0.01);
+    robust.step(m, 0.01);
+  }
+  EXPECT_GT(std::abs(paper.state().beta_hat), 5.0);
+  EXPECT_DOUBLE_EQ(std::abs(robust.state().beta_hat), 0.5);
+}
+
+TEST(AftcRobustGuidance, WindupGuardFreezesBetaHatAndCompensationUsesTheMeasuredSideslip) {
+  const Path path = StraightLine{0.0, 0.0, 0.0};
+  IalosParams ip{10.0, 6.0, 10.0, 0.5, true, 0.5};
+  Ialos g(path, ip);
+  g.reset(0.0, 0.1, 0.0);
+  const Measurement m{0.0, 0.0, 1.0, 0.0, 1.0, 0.2, 0.0};  // v / u = 0.2
+  const IalosOutput o = g.evaluate(m);
+  EXPECT_DOUBLE_EQ(o.beta_m, std::atan(0.2));
+  EXPECT_NEAR(o.psi_d, -std::atan(0.2) - std::atan(1.0 / 10.0 + 0.1), 1e-15);
+  g.advance(o, 0.01, true);
+  EXPECT_EQ(g.state().beta_hat, 0.1);  // frozen
+  g.advance(o, 0.01, false);
+  EXPECT_NE(g.state().beta_hat, 0.1);
+  // At rest the floor 0.5 m/s keeps atan(v / u) from jumping: v = 0.1 gives atan(0.2).
+  EXPECT_DOUBLE_EQ(g.evaluate({0.0, 0.0, 1.0, 0.0, 0.0, 0.1, 0.0}).beta_m, std::atan(0.2));
+}
+
+// ------------------------------------------------------------------ networks
+
+TEST(AftcRobustNetwork, GainBoundAndConditionalAdaptation) {
+  SingleParameterEstimator est({1.0, 0.01, 0.0, 2.0, true});
+  est.reset(100.0);
+  EXPECT_DOUBLE_EQ(est.feedback(1.0, 0.5), 2.0 * 0.5);         // c Theta phi^2 = 100 > 2: bounded
+  EXPECT_DOUBLE_EQ(est.feedback(0.1, 0.5), 100 * 0.01 * 0.5);  // 1 < 2: the paper's term
+  est.advance(1.0, 3.0, 0.01, true);                           // saturated: leakage only
+  EXPECT_DOUBLE_EQ(est.value(), (1.0 - 0.01 * 0.01) * 100.0);
+  est.advance(1.0, 3.0, 0.01, false);
+  EXPECT_DOUBLE_EQ(est.value(), (1.0 - 1e-4) * (1.0 - 1e-4) * 100.0 + 0.01 * 9.0);
+}
+
+// ------------------------------------------------------------------ observer
+
+TEST(AftcRobustObserver, PowerLayerEndsThePeriodTwoCycle) {
+  // At rest (p = 0) the observer error obeys p_tilde(k+1) = p_tilde - h gain(p_tilde). The power
+  // term's infinite slope at 0 makes the paper's sampled observer overshoot forever (a period-2
+  // cycle of amplitude ~(h D2 / 2)^(1 / (1 - gamma))); with the linear layer it converges.
+  FcdoParams paper;  // D1 10, D2 2, gamma 0.6, d_bar (20, 5, 7), with the paper cases' layer
+  paper.boundary_layer = 0.5;
+  FcdoParams robust = paper;
+  robust.power_layer_slope = 40.0;
+  for (const bool layer : {false, true}) {
+    Fcdo f(VesselParams{}, layer ? robust : paper);
+    Fcdo::check_period(layer ? robust : paper, 0.01);
+    f.set_state({1.0, 0.0, 0.0});
+    int sign_changes = 0;
+    double last = 1.0;
+    for (int k = 0; k < 4000; ++k) {
+      f.advance(0.0, 0.0, 0.0, Wrench{}, 0.01);
+      const double p = f.state().p_u;
+      if (k >= 3000 && p * last < 0.0) ++sign_changes;
+      last = p;
+    }
+    if (layer) {
+      EXPECT_EQ(sign_changes, 0);
+      EXPECT_LT(std::abs(last), 1e-12);
+    } else {
+      EXPECT_EQ(sign_changes, 1000);  // alternates every period
+      EXPECT_GT(std::abs(last), 1e-7);
+    }
+  }
+}
+
+// ------------------------------------------------------------------ controller mechanisms
+
+TEST(AftcRobustController, CrossTermAndVirtualRateStayBounded) {
+  AftcController c(context(), AftcParams{});
+  const AftcParams& p = c.params();
+  const Measurement m0{0.0, -150.0, 150.0, kLine + 3.0, 1.0, 0.3, 0.0};  // 212 m off, heading away
+  c.reset(m0);
+  Measurement m = m0;
+  for (int k = 0; k < 200; ++k) {
+    m.t = 0.01 * k;
+    m.r = 0.2 * std::sin(0.05 * k);
+    (void)c.update(m);
+    const AftcStep& st = c.last_step();
+    ASSERT_LE(std::abs(st.vartheta),
+              st.guidance.U * std::abs(st.delta) / (2.0 * p.cross_term_length) + 1e-15);
+    ASSERT_LE(std::abs(st.r_d), p.r_d_max);
+  }
+  // The paper's term divided by Lambda^2 + y_e^2.
+  AftcController near(context(), AftcParams{});
+  const Measurement mn{0.0, -0.05, 0.05, kLine, 1.0, 0.0, 0.0};
+  near.reset(mn);
+  (void)near.update(mn);
+  const AftcStep& s = near.last_step();
+  const double paper_term = s.guidance.U * s.delta * s.guidance.y_e;
+  const double L = near.params().cross_term_length, y2 = square(s.guidance.y_e);
+  EXPECT_NEAR(s.vartheta, paper_term / (L * L + y2), 1e-15);
+}
+
+TEST(AftcRobustController, TurnSlowdownScalesTheDesiredSpeed) {
+  AftcController c(context(), AftcParams{});
+  // On the path, heading reversed: psi_tilde = pi - (look-ahead angle 0): u_d (1 - 0.3).
+  const Measurement m{0.0, 0.0, 0.0, kLine + kPi, 1.0, 0.0, 0.0};
+  c.reset(m);
+  (void)c.update(m);
+  const AftcStep& st = c.last_step();
+  EXPECT_NEAR(st.u_d, 1.0 * (1.0 - 0.5 * 0.3 * (1.0 - std::cos(st.psi_tilde))), 1e-15);
+  EXPECT_NEAR(st.u_d, 0.7, 1e-6);
+  AftcController paper(context(), AftcParams::paper());
+  paper.reset(m);
+  (void)paper.update(m);
+  EXPECT_EQ(paper.last_step().u_d, 1.0);
+}
+
+// ------------------------------------------------------------------ closed loop
+
+TEST(AftcRobustClosedLoop, NoFalseEquilibriumFarFromThePath) {
+  // From 50 and 200 m off, heading along, across and away from the path, the robust profile ends
+  // on the path: no start has an equilibrium off it (docs/equations.md, "No equilibrium off the
+  // path"). Duration: the distance at u_d = 1 m/s plus 150 s.
+  for (const double offset : {50.0, 200.0})
+    for (const double heading : {0.0, 0.5 * kPi, kPi, -0.5 * kPi}) {
+      const RunResult r = far_start(AftcParams{}, offset, heading, offset + 150.0);
+      EXPECT_EQ(r.status, RunStatus::ok);
+      EXPECT_LT(r.metrics.rms_ye_tail, 0.1) << offset << " m, heading " << heading;
+      EXPECT_LT(r.metrics.chatter_tau_r, 0.01) << offset << " m, heading " << heading;
+    }
+}
+
+TEST(AftcRobustClosedLoop, ThePaperProfileSailsAwayFromAFarStart) {
+  // The fact the robust profile exists for (docs/reproduction.md): 30 m off, heading away, the
+  // paper's laws settle on a course parallel to the path, never reaching it.
+  const RunResult r = far_start(AftcParams::paper(), 30.0, kPi, 180.0);
+  EXPECT_GT(r.metrics.rms_ye_tail, 10.0);
+  const RunResult robust = far_start(AftcParams{}, 30.0, kPi, 180.0);
+  EXPECT_LT(robust.metrics.rms_ye_tail, 0.1);
+}
