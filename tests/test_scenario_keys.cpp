@@ -24,6 +24,7 @@ std::string override_of(const ScenarioKey& k) {
   switch (k.kind) {
     case ScenarioKey::Kind::number:
     case ScenarioKey::Kind::integer: {
+      if (k.text == "auto") return k.key + "=auto";  // a gain left to its rule
       char buf[32];
       const auto r = std::to_chars(buf, buf + sizeof buf, k.number);
       return k.key + "=" + std::string(buf, r.ptr);

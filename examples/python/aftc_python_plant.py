@@ -62,10 +62,10 @@ def main():
             "corner_radius": 8}
     ctx = coxswain.ControllerContext(path=path, nominal=NOMINAL, limits=LIMITS, control_period=h,
                                      u_d=1.0)
-    # The paper's gains, as the shipped scenarios give them, with the FCDO boundary layer.
+    # The paper profile and gains, as the shipped scenarios give them, with the FCDO boundary layer.
     gains = coxswain.load("paper/straight-weak")
     aftc = coxswain.AftcController(ctx, {k: gains[f"controller.aftc.{k}"]
-                                         for k in ("k_psi", "k_r", "k_u", "gamma",
+                                         for k in ("profile", "k_psi", "k_r", "k_u", "gamma",
                                                    "fcdo_boundary_layer")})
     z = np.array([0.0, 6.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0])  # 6 m off the first leg
     aftc.reset(coxswain.Measurement(0.0, *z[:6]))

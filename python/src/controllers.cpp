@@ -22,7 +22,12 @@ Scenario defaults_with(const std::string& section, const py::handle& values,
 /// visit_params() visitor writing a params struct into a dict.
 struct DictWriter {
   py::dict d;
-  void number(const char* key, double& v, Range, const char*, const char*) { d[key] = v; }
+  void number(const char* key, double& v, Range, const char*, const char*) {
+    if (is_auto(v))
+      d[key] = "auto";  // derived from the vessel when the controller is built
+    else
+      d[key] = v;
+  }
   void integer(const char* key, int& v, int, int, const char*) { d[key] = v; }
   void flag(const char* key, bool& v, const char*) { d[key] = v; }
   void choice(const char* key, std::string& v, std::initializer_list<const char*>, const char*) {
