@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <charconv>
+#include <cmath>
 #include <map>
 
 #include "coxswain/scenario/scenario.hpp"
@@ -75,7 +76,8 @@ TEST(ScenarioKeys, SettingEveryKeyToItsValueChangesNothing) {
     ASSERT_EQ(again.keys.size(), s.keys.size()) << name;
     for (std::size_t i = 0; i < s.keys.size(); ++i) {
       EXPECT_EQ(again.keys[i].key, s.keys[i].key) << name;
-      EXPECT_EQ(again.keys[i].number, s.keys[i].number) << s.keys[i].key;
+      const double x = again.keys[i].number, y = s.keys[i].number;
+      EXPECT_TRUE(x == y || (std::isnan(x) && std::isnan(y))) << s.keys[i].key;  // NaN: auto
       EXPECT_EQ(again.keys[i].text, s.keys[i].text) << s.keys[i].key;
     }
     EXPECT_EQ(again.truth.params.m33, s.truth.params.m33) << name;

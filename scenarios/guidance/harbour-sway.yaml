@@ -13,5 +13,5 @@ environment: {disturbance: {v: {constant: 15}}}
 controller:
   type: los-pid
   u_d: 1
-  aftc: {fcdo_boundary_layer: 0.5}  # N s, as the paper scenarios
+  aftc: {profile: paper, fcdo_boundary_layer: 0.5}  # the paper's IALOS and laws, as the paper scenarios
 output: {record_every: 10}

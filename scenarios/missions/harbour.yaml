@@ -10,7 +10,7 @@ initial_state: {x: 0, y: 0, psi_deg: 0, u: 1, v: 0, r: 0}  # at home, cruising n
 path:
   type: mission
   file: harbour.plan
-  corner_radius: 10
+  corner_radius: 8  # m: each fillet passes inside its acceptance circle, R (1/cos(chi/2) - 1) < radius
 environment:
   disturbance: {preset: paper-weak}
 controller:

@@ -278,7 +278,7 @@ Wrench AftcController::update(const Measurement& m) {
   state_ = next;
   last_ = st;
 
-  guidance_ = {g.theta, g.x_e, g.y_e, g.psi_d, speed_.leg_at(g.theta), sp.u_d};
+  guidance_ = {g.theta, g.x_e, g.y_e, g.psi_d, speed_.leg_at(g.theta), st.u_d};
   double* sig = signals();
   sig[kPsiDc] = wrap_to_pi(st.psi_dc.value);  // wrapped like the psi_d column
   sig[kBetaHat] = g.beta_hat;
