@@ -227,10 +227,18 @@ def read_csv_header(path):
     return header, index
 
 
+def envelope_names(col):
+    """The window-envelope columns of `col` in a decimated record (docs/outputs.md)."""
+    return col + "_min", col + "_max"
+
+
 def load_csv(path, header_index):
-    """Return {column: float array} for the required + present optional columns."""
+    """Return {column: float array} for the required + present optional columns, with the
+    window envelope (<col>_min, <col>_max) of each where the record has one."""
     header, index = header_index
     wanted = REQUIRED_COLUMNS + [c for c in OPTIONAL_COLUMNS if c in index]
+    wanted += [e for c in list(wanted) for e in envelope_names(c)
+               if all(n in index for n in envelope_names(c))]
     ncols = len(header)
     try:
         import warnings
@@ -254,7 +262,7 @@ def load_csv(path, header_index):
     for name in wanted:
         col = np.array(data[:, index[name]])
         finite = np.isfinite(col)
-        if name in OPTIONAL_COLUMNS and not finite.any():
+        if name not in REQUIRED_COLUMNS and not finite.any():
             continue                        # all-NaN optional column = not present
         col[~finite] = np.nan               # inf -> nan: never drawn, never autoscaled
         out[name] = col
@@ -453,11 +461,45 @@ def focus_on_ok_runs(ax, both_axes):
                                                            hi + 0.08 * width)
 
 
-def plot_ts(ax, run, col, transform=None, **kw):
+def envelope(run, col, transform=None, max_points=MAX_POINTS):
+    """What plot_ts fills under the line of `col`: (t, lo, hi), each row's window minimum and
+    maximum held from its time to the next row's (fill_between step="post"), or None when the
+    record has no envelope for `col` (record_every 1, or an older CSV). Longer records are
+    thinned by windows of rows: the first time, the lowest minimum, the highest maximum."""
+    lo_name, hi_name = envelope_names(col)
+    if not (run.has(lo_name) and run.has(hi_name)):
+        return None
+    t, lo, hi = run["t"], run[lo_name], run[hi_name]
+    if transform is not None:   # a decreasing transform would swap the bounds
+        lo, hi = transform(lo), transform(hi)
+        lo, hi = np.fmin(lo, hi), np.fmax(lo, hi)
+    n = t.size
+    if n > max_points:
+        k = -(-n // max_points)
+        starts = np.arange(0, n, k)
+        t = t[starts]
+        with np.errstate(all="ignore"):
+            lo = np.fmin.reduceat(lo, starts)
+            hi = np.fmax.reduceat(hi, starts)
+    return t, lo, hi
+
+
+ENVELOPE_ALPHA = 0.25   # the window envelope under a line (commanded inputs: a third of it)
+
+
+def plot_ts(ax, run, col, transform=None, envelope_alpha=ENVELOPE_ALPHA, **kw):
+    """The sampled line of `col` and, under it, the envelope of each record window, so that a
+    decimated record cannot hide a signal that moves faster than it is sampled."""
     t = run["t"]
     y = run[col]
     if transform is not None:
         y = transform(y)
+    env = envelope(run, col, transform)
+    if env is not None and envelope_alpha > 0:
+        te, lo, hi = env
+        ax.fill_between(te, lo, hi, step="post", color=kw.get("color"), alpha=envelope_alpha,
+                        lw=0, zorder=max(kw.get("zorder", 2) - 0.5, 0),
+                        gid=f"envelope:{col}")
     td, yd = decimate(t, y)
     return ax.plot(td, yd, gid=run_gid(run), **kw)
 
@@ -606,9 +648,13 @@ def panel_e_inputs(plt, runs, title):
     for ax, (col, kmin, kmax, lab) in zip(axes, specs):
         for r in runs:
             plot_ts(ax, r, col + "_cmd", color=r.colour, lw=STYLE["lw_thin"], ls="--",
-                    alpha=0.8, label=f"{r.legend} commanded")
+                    alpha=0.8, label=f"{r.legend} commanded",
+                    envelope_alpha=ENVELOPE_ALPHA / 3)
             plot_ts(ax, r, col, color=r.colour, lw=STYLE["lw"],
                     label=f"{r.legend} applied")
+        if any(envelope(r, col) is not None for r in runs):
+            ax.fill_between([], [], [], color="0.5", alpha=ENVELOPE_ALPHA, lw=0,
+                            label="min-max in each record window")
         lims = sorted({v for r in runs for v in (r.limits[kmin], r.limits[kmax])
                        if v is not None})
         for i, v in enumerate(lims):
@@ -617,8 +663,12 @@ def panel_e_inputs(plt, runs, title):
         if lims:  # keep the limits readable when commands spike far beyond them
             lo, hi = lims[0], lims[-1]
             span = max(hi - lo, 1e-9)
-            cmd_lo = min(float(np.nanmin(r[col + "_cmd"])) for r in runs)
-            cmd_hi = max(float(np.nanmax(r[col + "_cmd"])) for r in runs)
+            # The commanded extremes, between samples too (the envelope's).
+            def extreme(r, which, reduce):
+                name = envelope_names(col + "_cmd")[which]
+                return float(reduce(r[name] if r.has(name) else r[col + "_cmd"]))
+            cmd_lo = min(extreme(r, 0, np.nanmin) for r in runs)
+            cmd_hi = max(extreme(r, 1, np.nanmax) for r in runs)
             view_lo, view_hi = lo - 0.75 * span, hi + 0.75 * span
             if cmd_lo < view_lo or cmd_hi > view_hi:
                 ax.set_ylim(max(cmd_lo, view_lo), min(cmd_hi, view_hi))

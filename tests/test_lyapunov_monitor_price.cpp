@@ -44,6 +44,10 @@ TEST(LyapunovPrice, OffByDefaultOnRequestAndInReproduce) {
     const std::string text = slurp(csv.string());
     return text.substr(0, text.find('\n'));
   };
+  // The monitor's column among the others (a decimated record's envelope columns follow it).
+  const auto has_monitor_column = [](const std::string& h) {
+    return (h + ",").find(",lyapunov_V,") != std::string::npos;
+  };
   // `coxswain run`: no monitor unless asked for.
   ASSERT_EQ(
       run_cli("run paper/straight-weak --set duration=5 --out '" + (work / "off").string() + "'",
@@ -59,7 +63,7 @@ TEST(LyapunovPrice, OffByDefaultOnRequestAndInReproduce) {
           (work / "on").string() + "'",
       work);
   ASSERT_EQ(on.code, 0) << on.err;
-  EXPECT_TRUE(header(work / "on" / "timeseries.csv").ends_with(",lyapunov_V"));
+  EXPECT_TRUE(has_monitor_column(header(work / "on" / "timeseries.csv")));
   const auto j = nlohmann::json::parse(slurp((work / "on" / "summary.json").string()));
   ASSERT_TRUE(j.contains("lyapunov"));
   EXPECT_TRUE(j["lyapunov"]["finite"].get<bool>());
@@ -73,8 +77,7 @@ TEST(LyapunovPrice, OffByDefaultOnRequestAndInReproduce) {
           .code,
       0);
   for (const char* c : {"straight-weak", "curve-weak", "straight-strong", "curve-strong"}) {
-    EXPECT_TRUE(
-        header(work / "rep" / "runs" / c / "aftc" / "timeseries.csv").ends_with(",lyapunov_V"))
+    EXPECT_TRUE(has_monitor_column(header(work / "rep" / "runs" / c / "aftc" / "timeseries.csv")))
         << c;
     const auto s = nlohmann::json::parse(
         slurp((work / "rep" / "runs" / c / "aftc" / "summary.json").string()));

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "coxswain/core/math.hpp"
 #include "coxswain/guidance/path_frame.hpp"
+#include "coxswain/sim/record_envelope.hpp"
 
 namespace coxswain {
 
@@ -45,6 +47,11 @@ std::vector<std::string> record_columns(const Controller& c, const RunMonitor* m
   if (std::holds_alternative<PolylinePath>(c.context().path))
     cols.insert(cols.end(), {"leg", "u_d"});
   if (cfg && cfg->geodetic) cols.insert(cols.end(), {"lat", "lon"});
+  if (cfg && cfg->record_every > 1) {  // a decimated record: each row's window envelope
+    std::vector<std::string> q = enveloped_inputs();
+    q.insert(q.end(), c.signal_names().begin(), c.signal_names().end());
+    for (auto& n : envelope_columns(q)) cols.push_back(std::move(n));
+  }
   return cols;
 }
 
@@ -85,6 +92,8 @@ ClosedLoop::ClosedLoop(const LoopConfig& cfg, const PlantTruth& truth, const Ves
                          : Recorder::npos),
       leg_column_(recorder ? recorder->column_index("leg") : Recorder::npos),
       geo_column_(recorder && cfg.geodetic ? recorder->column_index("lat") : Recorder::npos),
+      envelope_column_(recorder ? recorder->column_index(enveloped_inputs().front() + "_min")
+                                : Recorder::npos),
       state_(initial),
       n_(cfg.periods()) {
   state_.psi = wrap_to_pi(state_.psi);
@@ -93,6 +102,14 @@ ClosedLoop::ClosedLoop(const LoopConfig& cfg, const PlantTruth& truth, const Ves
       poly && ctx.route.acceptance_radius.size() == poly->waypoints().size())
     progress_.emplace(poly->waypoints(), ctx.route.acceptance_radius);
   if (progress_) result_.waypoints.resize(progress_->visits().size());  // finish() copies into it
+  if (envelope_column_ != Recorder::npos) {
+    const std::size_t quantities = enveloped_inputs().size() + controller.signal_names().size();
+    if (envelope_column_ + 2 * quantities > recorder->columns())
+      throw std::invalid_argument(
+          "ClosedLoop: the recorder's envelope columns are not those of record_columns() for "
+          "this controller");
+    envelope_ = WindowEnvelope(quantities);
+  }
   controller_.reset(sensors_.start(state_));
 }
 
@@ -142,6 +159,7 @@ bool ClosedLoop::step() {
     if (2 * k_ >= n_) mon_.max_last_half = std::max(mon_.max_last_half, v_mon);
     mon_.final = v_mon;
   }
+  const double inputs[] = {cmd.tau_u, cmd.tau_r, applied.tau_u, applied.tau_r};  // enveloped
   if (recorder_ && k_ % cfg_.record_every == 0) {
     const BodyForce d = truth_.disturbance(t);
     const PathPoint p = evaluate(controller_.context().path, g.theta);
@@ -149,6 +167,7 @@ bool ClosedLoop::step() {
     // What an observer on the nominal model sees: d plus the deviation's force M k f (truth).
     const NominalAccel f = nominal_accel(truth_.params, s.u, s.v, s.r);
     const ModelDeviation& dev = truth_.deviation;
+    envelope_.close();  // the previous window, before the recorder may hand its row on
     double* row = recorder_->next_row();
     const double base[] = {t,
                            s.x,
@@ -193,6 +212,9 @@ bool ClosedLoop::step() {
       row[geo_column_] = geo.lat_deg;
       row[geo_column_ + 1] = geo.lon_deg;
     }
+    if (envelope_column_ != Recorder::npos) envelope_.open(row + envelope_column_, inputs, signals);
+  } else if (envelope_column_ != Recorder::npos) {
+    envelope_.widen(inputs, controller_.signal_values());
   }
   result_.t_end = t;
   result_.final_state = s;
@@ -231,6 +253,7 @@ bool ClosedLoop::step() {
 }
 
 RunResult ClosedLoop::finish() {
+  envelope_.close();
   if (recorder_) recorder_->flush();
   result_.metrics = metrics_.result();
   // Faulted: the run ended, but the controller did not control it (RunStatus).

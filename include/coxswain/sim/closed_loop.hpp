@@ -10,6 +10,7 @@
 #include "coxswain/path/flat_earth.hpp"
 #include "coxswain/sensor/sensor_model.hpp"
 #include "coxswain/sim/integrator.hpp"
+#include "coxswain/sim/record_envelope.hpp"
 #include "coxswain/sim/recorder.hpp"
 
 namespace coxswain {
@@ -87,15 +88,17 @@ const std::vector<std::string>& base_columns();
 
 /// Builds the recorder columns for a controller (and monitor), with those of the parts `cfg`
 /// enables (the sensor model's measured state; lat, lon), the active leg and u_d on a waypoint
-/// path, and the row capacity for a run. The loop records
-/// what the recorder has columns for.
+/// path, with record_every > 1 the window envelope of the inputs and the controller's signals
+/// (record_envelope.hpp), and the row capacity for a run. The loop records what the recorder
+/// has columns for.
 std::vector<std::string> record_columns(const Controller& c, const RunMonitor* monitor,
                                         const LoopConfig* cfg = nullptr);
 std::size_t record_capacity(const LoopConfig& cfg);
 
 /// The closed loop as a stepper, for callers that drive it period by period (benchmarks, a
 /// visualiser, a hardware-in-the-loop shell). The recorder must have been built with
-/// record_columns(controller, monitor). Allocates nothing after construction.
+/// record_columns(controller, monitor, &cfg). Allocates nothing after construction. The last
+/// recorded row's envelope is written into it when the next row is taken or by finish().
 class ClosedLoop {
  public:
   ClosedLoop(const LoopConfig& cfg, const PlantTruth& truth, const VesselState& initial,
@@ -119,6 +122,8 @@ class ClosedLoop {
   std::size_t sensor_column_;
   std::size_t leg_column_, geo_column_;  // Recorder::npos when absent
   std::optional<WaypointProgress> progress_;
+  std::size_t envelope_column_;  // first window-envelope column (decimated records)
+  WindowEnvelope envelope_;
   VesselState state_;
   RunResult result_;
   MonitorSummary mon_;
