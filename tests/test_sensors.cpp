@@ -3,10 +3,12 @@
 // the perfect case, and the closed loop under a realistic sensor set.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
 
+#include "coxswain/control/aftc.hpp"
 #include "coxswain/core/math.hpp"
 #include "coxswain/experiment/run.hpp"
 #include "coxswain/sensor/sensor_model.hpp"
@@ -370,5 +372,37 @@ TEST(SensorClosedLoop, LosPidAndAftcFollowTheStraightLineUnderRealisticGnssNoise
     const RunArtifacts aftc_rtk = run_scenario(rtk, "aftc");
     ASSERT_EQ(aftc_rtk.result.status, RunStatus::ok);
     EXPECT_LT(aftc_rtk.result.metrics.rms_ye_tail, 0.05);
+  }
+}
+
+// What docs/model.md and aftc.hpp say about the sideslip (issue 9, defect 7): with the sensor
+// model off, AFTC's `beta_source: measured` puts the TRUE sideslip atan2(v, u) of the state into
+// delta (eq. 24); only with sensors on does it differ from the truth.
+TEST(SensorModel, MeasuredSideslipIsTheTrueOneWithoutSensors) {
+  const std::vector<std::string> set = {"duration=30", "controller.aftc.beta_source=measured"};
+  for (const bool sensors : {false, true}) {
+    SCOPED_TRACE(sensors ? "gnss-compass sensors" : "no sensor model");
+    auto o = set;
+    if (sensors) o.emplace_back("sensors.preset=gnss-compass");
+    const Scenario s = load_scenario("paper/curve-weak", o);
+    auto c = make_controller(s);
+    const auto& aftc = dynamic_cast<const AftcController&>(*c);
+    ClosedLoop loop(s.loop, s.truth, s.initial, *c);
+    long periods = 0, equal = 0;
+    double max_true_beta = 0.0;
+    for (bool more = true; more; ++periods) {
+      const VesselState truth = loop.state();
+      more = loop.step();
+      const double beta = std::atan2(truth.v, truth.u);
+      max_true_beta = std::max(max_true_beta, std::abs(beta));
+      equal += aftc.last_step().beta == beta;
+    }
+    ASSERT_EQ(periods, s.loop.periods() + 1);
+    EXPECT_GT(max_true_beta, 0.01);  // a sideslip there is to see (rad)
+    if (sensors) {
+      EXPECT_LT(equal, periods / 100);  // noise: the controller's beta is not the truth's
+    } else {
+      EXPECT_EQ(equal, periods);  // every period, bit for bit
+    }
   }
 }

@@ -12,10 +12,13 @@
 // - laws: yaw eqs. (34)-(38), (49), (54); surge eqs. (55), (61), (67): this class
 //
 // The controller knows the path, the NOMINAL model, its own actuator limits and h (the
-// ControllerContext) and, per period, a Measurement: nothing of the simulated truth (no true
-// disturbance, deviation or sideslip) is reachable through its interface. update() returns the
-// commanded (unsaturated) input; Delta_tau = sat(cmd) - cmd with ctx.limits drives the auxiliary
-// systems and the applied sat(cmd) drives the FCDO.
+// ControllerContext) and, per period, a Measurement: the true disturbance and model deviation
+// are not reachable through its interface. The sideslip is not measured as such, but the
+// velocity is: with `beta_source: measured` delta takes atan2(v, u) of the measurement, which
+// with the sensor model off (the default, and the paper scenarios) IS the true sideslip; with
+// sensors on it is the noisy, delayed one. The default `estimate` uses beta_hat. update() returns
+// the commanded (unsaturated) input; Delta_tau = sat(cmd) - cmd with ctx.limits drives the
+// auxiliary systems and the applied sat(cmd) drives the FCDO.
 //
 // Order inside update(): guidance outputs from the current states -> FCDO d_hat from the current
 // p_hat -> delta, vartheta -> TD (or filter) outputs -> laws -> command -> Delta_tau -> then every

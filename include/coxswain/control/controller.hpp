@@ -1,8 +1,9 @@
 #pragma once
 // The interface every path-following controller implements. A controller is built from what an
 // onboard computer has: the path, the nominal model, its actuator limits and its control period.
-// update() then sees only measurements. Nothing of the simulated truth (disturbance, model
-// deviation, sideslip) is reachable from here.
+// update() then sees only measurements: the disturbance and the model deviation are not
+// reachable from here. With the sensor model off (the default) a measurement is the true state,
+// so what a controller computes from it, e.g. the sideslip atan2(v, u), is the true value.
 #include <span>
 #include <string>
 #include <vector>

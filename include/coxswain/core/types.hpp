@@ -15,8 +15,9 @@ struct VesselState {
   double r = 0.0;
 };
 
-/// What a controller may see: the measured state at time t. Same fields as VesselState,
-/// kept as its own type so that no truth (disturbance, deviation, sideslip) can slip in.
+/// What a controller may see: the measured state at time t. Same fields as VesselState, kept as
+/// its own type so that no truth beyond the state (disturbance, deviation) can slip in. With the
+/// sensor model off it holds the true state, and atan2(v, u) of it the true sideslip.
 struct Measurement {
   double t = 0.0;
   double x = 0.0;
