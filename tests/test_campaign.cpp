@@ -587,6 +587,28 @@ TEST(CampaignCli, EarlierResultsNeedForce) {
   EXPECT_EQ(run_cli(args + " --force", dir).code, 0);
 }
 
+// The command of issue 9's speed criterion, on fewer and shorter runs: a shipped scenario without
+// a campaign section gives the same runs.csv on one thread and on two (docs/performance.md
+// measures the speed-up of the full command).
+TEST(CampaignCli, ShippedScenarioSameRunsCsvOnOneAndTwoThreads) {
+  const fs::path dir = scratch_dir("campaign_cli_threads");
+  const std::string args = "campaign paper/straight-weak --runs 6 --set duration=10 --quiet";
+  for (const char* t : {"1", "2"})
+    ASSERT_EQ(run_cli(args + " --threads " + t + " --out '" + (dir / t).string() + "'", dir).code,
+              0);
+  const std::string one = slurp((dir / "1" / "runs.csv").string());
+  EXPECT_EQ(one, slurp((dir / "2" / "runs.csv").string()));
+  const auto lines = lines_of(one);
+  ASSERT_EQ(lines.size(), 7u);
+  // Six replicates of one scenario: the same metrics in every row, the run index aside.
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    EXPECT_EQ(lines[i].substr(0, 2), std::to_string(i - 1) + ",");
+    EXPECT_EQ(lines[i].substr(2), lines[1].substr(2));
+  }
+  EXPECT_NE(lines[1].find(",ok,"), std::string::npos) << lines[1];
+  fs::remove_all(dir);
+}
+
 TEST(CampaignCli, GridAboveTheCapRunsWithForce) {
   const fs::path dir = scratch_dir("campaign_cap");
   CampaignOptions o =
