@@ -230,6 +230,25 @@ TEST(MetricsInputs, SaturatedFractionTotalVariationAndMaxOfAppliedInput) {
   EXPECT_DOUBLE_EQ(mt.saturated_fraction_tau_r, 1.0);
 }
 
+// The tail saturation fractions (the field battery's criterion): the share of the periods from
+// tail_start on in which the command lay outside the limits, beside the share over the run.
+TEST(MetricsInputs, SaturatedFractionOverTheTail) {
+  const ActuatorLimits lim{-400.0, 400.0, -200.0, 100.0};
+  MetricsAccumulator acc({0.1, 0.45}, 0.1, lim);  // tail: t = 0.5 ... 0.9, 5 of 10 periods
+  for (int k = 0; k < 10; ++k) {
+    const bool u_out = k < 4 || k == 7;  // 4 periods before the tail, 1 in it
+    const bool r_out = k >= 5;           // every tail period
+    const Wrench cmd{u_out ? 500.0 : 10.0, r_out ? -300.0 : 0.0};
+    acc.add(0.1 * k, 0.0, 0.0, cmd, saturate(cmd, lim));
+  }
+  const Metrics m = acc.result();
+  EXPECT_DOUBLE_EQ(m.saturated_fraction_tau_u, 0.5);
+  EXPECT_DOUBLE_EQ(m.saturated_fraction_tail_tau_u, 0.2);
+  EXPECT_DOUBLE_EQ(m.saturated_fraction_tau_r, 0.5);
+  EXPECT_DOUBLE_EQ(m.saturated_fraction_tail_tau_r, 1.0);
+  EXPECT_EQ(MetricsAccumulator({0.1, 0.0}, 0.1, lim).result().saturated_fraction_tail_tau_u, 0.0);
+}
+
 // The chattering measure (issue 9, defect 6): the share of the N - 2 consecutive increment pairs
 // (Delta_{k-1}, Delta_k) of the applied input that change sign, both steps larger than 5 % of the
 // limit range (docs/outputs.md). Limits here: tau_u in [-400, 400] (step > 40 N), tau_r in

@@ -77,11 +77,6 @@ void expect_derivatives_match_central_differences(const Path& path, double theta
   EXPECT_NEAR(p.ddy, (a.dy - b.dy) / (2 * h), tol2);
 }
 
-/// Signed curvature (x' y'' - y' x'') / |p'|^3: positive for a clockwise turn in NED.
-double curvature(const PathPoint& p) {
-  return (p.dx * p.ddy - p.dy * p.ddx) / std::pow(std::hypot(p.dx, p.dy), 3);
-}
-
 }  // namespace
 
 // ---------------------------------------------------------------------------- straight line
@@ -166,7 +161,7 @@ TEST(PathCircle, BothDirectionsClosedFormRadiusCurvatureCentralDifferences) {
       EXPECT_NEAR(p.dy, dir * std::cos(phi), kFewUlps * (1.0 + std::abs(phi)));
       EXPECT_NEAR(dist(pos(p), {cx, cy}), R, tol);
       EXPECT_NEAR(norm(tangent(p)), 1.0, kFewUlps);      // arc length
-      EXPECT_NEAR(curvature(p), dir / R, kFewUlps / R);  // + = clockwise (NED)
+      EXPECT_NEAR(curvature(p), dir / R, kFewUlps / R);  // + = clockwise (NED), path.hpp
       expect_derivatives_match_central_differences(path, t, 1.0 / (R * R), 1.0 / (R * R * R), sup_p,
                                                    1.0, 1.0 / R);
     }

@@ -21,6 +21,7 @@
 #include <system_error>
 #include <vector>
 
+#include "cli_support.hpp"
 #include "coxswain/experiment/campaign.hpp"
 #include "coxswain/experiment/output.hpp"
 #include "coxswain/experiment/replay.hpp"
@@ -28,15 +29,15 @@
 #include "coxswain/experiment/run.hpp"
 #include "coxswain/scenario/parameter_docs.hpp"
 #include "coxswain/scenario/scenario.hpp"
+#include "field_command.hpp"
 
 extern char** environ;
 
 namespace fs = std::filesystem;
 using namespace coxswain;
+using namespace coxswain::cli;
 
 namespace {
-
-constexpr int kOk = 0, kInvalid = 2, kDiverged = 3, kOutputError = 4, kFaulted = 5;
 
 /// The exit code of a run's status (docs/reliability.md).
 int exit_code(RunStatus status) {
@@ -110,21 +111,6 @@ std::vector<std::string> keys_tables() {
   return t;
 }
 
-std::vector<std::string> split_list(const std::string& s) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : s) {
-    if (c == ',') {
-      if (!cur.empty()) out.push_back(cur);
-      cur.clear();
-    } else if (c != ' ') {
-      cur.push_back(c);
-    }
-  }
-  if (!cur.empty()) out.push_back(cur);
-  return out;
-}
-
 /// The plotting script: $COXSWAIN_PLOT_SCRIPT, the source tree, or the install prefix.
 std::string plot_script() {
   if (const char* env = std::getenv("COXSWAIN_PLOT_SCRIPT")) return env;
@@ -173,105 +159,7 @@ int run_plot(const std::string& dir) {
   return code == 0 ? kOk : (code == 2 ? kInvalid : kOutputError);
 }
 
-/// The message and exit code of an exception that ends a command. Input problems are
-/// ScenarioErrors and output problems OutputErrors, each with a located message; the library
-/// throws nothing else on user input (tests/test_error_paths.cpp). What remains is running out
-/// of memory or threads, or a defect of coxswain, which says so.
-int report(std::exception_ptr e, bool print = true) {
-  auto say = [&](const std::string& text) {
-    if (print) std::fprintf(stderr, "error: %s\n", text.c_str());
-  };
-  try {
-    std::rethrow_exception(e);
-  } catch (const ScenarioError& x) {
-    say(x.what());
-    return kInvalid;
-  } catch (const OutputError& x) {
-    say(x.what());
-    return kOutputError;
-  } catch (const std::bad_alloc&) {
-    say("out of memory");
-    return kOutputError;
-  } catch (const std::system_error& x) {
-    say(std::string("the system refused a resource: ") + x.code().message());
-    return kOutputError;
-  } catch (const std::exception& x) {
-    say(std::string("internal error (a defect of coxswain; please report it): ") + x.what());
-    return kOutputError;
-  } catch (...) {
-    say("internal error (a defect of coxswain; please report it)");
-    return kOutputError;
-  }
-}
-
 // ---------------------------------------------------------------- campaign
-
-std::atomic<bool> g_stop{false};
-volatile std::sig_atomic_t g_signal = 0;
-
-extern "C" void on_stop_signal(int sig) {
-  g_signal = sig;
-  g_stop.store(true);
-}
-
-/// SIGINT and SIGTERM stop the campaign after the running runs; a second one ends it at once.
-void install_stop_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESETHAND;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
-
-std::string clock_text(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "--:--";
-  const long s = std::lround(seconds);
-  char buf[32];
-  if (s >= 3600)
-    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
-  else
-    std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
-  return buf;
-}
-
-/// The progress bar on stderr: runs done, rate and ETA; redrawn at most 10 times a second.
-class ProgressBar {
- public:
-  using Clock = std::chrono::steady_clock;
-  explicit ProgressBar(bool on) : on_(on), start_(Clock::now()) {}
-  void update(const CampaignProgress& p) {
-    if (!on_) return;
-    const auto now = Clock::now();
-    if (drawn_ && p.done_now < p.todo_now && now - last_ < std::chrono::milliseconds(100)) return;
-    last_ = now;
-    drawn_ = true;
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const double rate = elapsed > 0 ? static_cast<double>(p.done_now) / elapsed : 0.0;
-    const double eta = rate > 0 ? static_cast<double>(p.todo_now - p.done_now) / rate : -1.0;
-    const double frac = p.total ? static_cast<double>(p.done) / static_cast<double>(p.total) : 1.0;
-    constexpr int kWidth = 28;
-    const int fill = static_cast<int>(frac * kWidth);
-    std::string bar(static_cast<std::size_t>(fill), '#');
-    bar.append(static_cast<std::size_t>(kWidth - fill), '.');
-    std::fprintf(
-        stderr,
-        "\r[%s] %llu/%llu %3.0f%%  %.1f runs/s  ETA %s  faulted %llu  diverged %llu  invalid %llu ",
-        bar.c_str(), static_cast<unsigned long long>(p.done),
-        static_cast<unsigned long long>(p.total), 100.0 * frac, rate, clock_text(eta).c_str(),
-        static_cast<unsigned long long>(p.faulted), static_cast<unsigned long long>(p.diverged),
-        static_cast<unsigned long long>(p.invalid));
-    std::fflush(stderr);
-  }
-  void finish() {
-    if (drawn_) std::fputc('\n', stderr);
-    drawn_ = false;
-  }
-
- private:
-  bool on_, drawn_ = false;
-  Clock::time_point start_, last_;
-};
 
 /// The default --out of a replay: DIR/replay-INDEX.
 std::string replay_dir(const std::string& campaign_dir, std::uint64_t index) {
@@ -356,7 +244,9 @@ int run_campaign_command([[maybe_unused]] int argc, [[maybe_unused]] char** argv
     opt.force = a.force;
     opt.cancel = &g_stop;
     opt.transport = transport.get();
-    opt.progress = [&bar](const CampaignProgress& p) { bar.update(p); };
+    opt.progress = [&bar](const CampaignProgress& p) {
+      bar.update({p.total, p.done, p.done_now, p.todo_now, p.faulted, p.diverged, p.invalid});
+    };
     install_stop_handlers();
     const CampaignResult r = run_campaign(opt);
     bar.finish();
@@ -495,6 +385,9 @@ int main(int argc, char** argv) {
   for (const char* name : {"--threads", "--set", "--resume", "--quiet"})
     replay_opt->excludes(campaign->get_option(name));
 
+  FieldArgs fa;
+  auto* field = add_field_command(app, fa);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -523,6 +416,7 @@ int main(int argc, char** argv) {
     }
     if (*campaign && replay_opt->count() > 0)
       return run_replay_command(ca.scenario, ca.replay, ca.out_dir, ca.force);
+    if (*field) return run_field_command(argc, argv, fa);
     if (*campaign) {
       ca.runs_given = runs_opt->count() > 0;
       ca.seed_given = seed_opt->count() > 0;

@@ -50,6 +50,8 @@ std::vector<std::pair<std::string, double>> metric_list(const Metrics& m) {
           {"max_abs_tau_r", m.max_abs_tau_r},
           {"saturated_fraction_tau_u", m.saturated_fraction_tau_u},
           {"saturated_fraction_tau_r", m.saturated_fraction_tau_r},
+          {"saturated_fraction_tail_tau_u", m.saturated_fraction_tail_tau_u},
+          {"saturated_fraction_tail_tau_r", m.saturated_fraction_tail_tau_r},
           {"tv_tau_u", m.tv_tau_u},
           {"tv_tau_r", m.tv_tau_r},
           {"chatter_tau_u", m.chatter_tau_u},

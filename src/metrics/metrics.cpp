@@ -26,15 +26,18 @@ void MetricsAccumulator::add(double t, double x_e, double y_e, const Wrench& cmd
   if (ax >= cfg_.settling_band) last_out_xe_ = t;
   if (ay >= cfg_.settling_band) last_out_ye_ = t;
   if (y0_sign_ != 0.0) m_.overshoot_ye = std::max(m_.overshoot_ye, -y0_sign_ * y_e);
+  const bool sat_u = cmd.tau_u != applied.tau_u, sat_r = cmd.tau_r != applied.tau_r;
   if (t >= cfg_.tail_start) {
     ++tail_samples_;
     tail_sq_ += y_e * y_e;
     m_.max_abs_ye_tail = std::max(m_.max_abs_ye_tail, ay);
+    tail_sat_u_ += sat_u;
+    tail_sat_r_ += sat_r;
   }
   m_.max_abs_tau_u = std::max(m_.max_abs_tau_u, std::abs(applied.tau_u));
   m_.max_abs_tau_r = std::max(m_.max_abs_tau_r, std::abs(applied.tau_r));
-  sat_u_ += cmd.tau_u != applied.tau_u;
-  sat_r_ += cmd.tau_r != applied.tau_r;
+  sat_u_ += sat_u;
+  sat_r_ += sat_r;
   if (have_prev_) {
     const Wrench delta{applied.tau_u - prev_.tau_u, applied.tau_r - prev_.tau_r};
     m_.tv_tau_u += std::abs(delta.tau_u);
@@ -61,7 +64,11 @@ Metrics MetricsAccumulator::result() const {
   }
   m.convergence_time_xe = last_big_xe_ < 0.0 ? 0.0 : std::min(last_big_xe_ + h_, last_t_);
   m.convergence_time_ye = last_big_ye_ < 0.0 ? 0.0 : std::min(last_big_ye_ + h_, last_t_);
-  if (tail_samples_ > 0) m.rms_ye_tail = std::sqrt(tail_sq_ / tail_samples_);
+  if (tail_samples_ > 0) {
+    m.rms_ye_tail = std::sqrt(tail_sq_ / tail_samples_);
+    m.saturated_fraction_tail_tau_u = static_cast<double>(tail_sat_u_) / tail_samples_;
+    m.saturated_fraction_tail_tau_r = static_cast<double>(tail_sat_r_) / tail_samples_;
+  }
   if (samples_ > 2) {  // N samples: N - 1 increments, N - 2 consecutive pairs
     m.chatter_tau_u = static_cast<double>(chatter_u_) / static_cast<double>(samples_ - 2);
     m.chatter_tau_r = static_cast<double>(chatter_r_) / static_cast<double>(samples_ - 2);

@@ -119,6 +119,20 @@ const char* path_type_name(const Path& path) {
   }
 }
 
+double curvature(const PathPoint& p) {
+  const double speed2 = p.dx * p.dx + p.dy * p.dy;
+  if (!(speed2 > 0.0)) return 0.0;
+  return (p.dx * p.ddy - p.dy * p.ddx) / (speed2 * std::sqrt(speed2));
+}
+
+double max_curvature(const Path& path, double lo, double hi, double step) {
+  double best = std::abs(curvature(evaluate(path, hi)));
+  const double n = std::ceil((hi - lo) / step);
+  for (double k = 0; k < n; ++k)
+    best = std::max(best, std::abs(curvature(evaluate(path, lo + k * step))));
+  return best;
+}
+
 double nearest_theta(const Path& path, double x, double y, double lo, double hi) {
   constexpr int kScan = 2000;
   double best = lo, best_d2 = INFINITY;

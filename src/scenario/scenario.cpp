@@ -531,6 +531,7 @@ Scenario read_root(const YAML::Node& root, ReadContext& ctx) {
   read_output(r.node("output"), s, ctx);
   detail::read_sensors(r.node("sensors"), s, ctx);
   r.accept("campaign");  // read by the campaign runner
+  r.accept("field");     // read by the field battery (docs/field.md)
   r.finish();
   if (s.loop.duration < s.loop.control_period && s.loop.duration > 0 && s.loop.control_period > 0)
     ctx.error(root["duration"], "duration", "must be at least control_period");

@@ -26,6 +26,8 @@ struct Metrics {
   double max_abs_tau_r = 0.0;             // applied (N m)
   double saturated_fraction_tau_u = 0.0;  // share of periods with the command outside the limits
   double saturated_fraction_tau_r = 0.0;
+  double saturated_fraction_tail_tau_u = 0.0;  // the same over the last 20 % of the run
+  double saturated_fraction_tail_tau_r = 0.0;
   double tv_tau_u = 0.0;  // total variation sum |tau_u[k+1] - tau_u[k]| of the applied input (N)
   double tv_tau_r = 0.0;  // (N m)
   /// Chattering: the share of consecutive increment pairs (Delta_{k-1}, Delta_k) of the applied
@@ -61,7 +63,7 @@ class MetricsAccumulator {
   MetricsConfig cfg_;
   double h_;
   Metrics m_;
-  long samples_ = 0, tail_samples_ = 0, sat_u_ = 0, sat_r_ = 0;
+  long samples_ = 0, tail_samples_ = 0, sat_u_ = 0, sat_r_ = 0, tail_sat_u_ = 0, tail_sat_r_ = 0;
   double tail_sq_ = 0.0;
   double y0_sign_ = 0.0;
   bool have_prev_ = false;

@@ -84,6 +84,14 @@ PathPoint evaluate(const Path& path, double theta);
 /// Name of the path type as the scenario file spells it.
 const char* path_type_name(const Path& path);
 
+/// Signed curvature at a point, (x' y'' - y' x'') / |p'|^3 (1/m): > 0 where the path turns
+/// clockwise seen from above (to starboard, NED), 0 on straight parts.
+double curvature(const PathPoint& p);
+
+/// Largest |curvature| over theta in [lo, hi], sampled every `step` of theta and at hi: exact
+/// for lines and circles, and for a polyline's fillets whenever `step` is below their length.
+double max_curvature(const Path& path, double lo, double hi, double step = 0.25);
+
 /// theta in [lo, hi] of the point nearest to (x, y): a coarse scan, then Newton steps on the
 /// squared distance. Used once, to start the path variable from the initial position.
 double nearest_theta(const Path& path, double x, double y, double lo, double hi);

@@ -46,14 +46,14 @@ ordered_json axis_json(const CampaignAxis& a) {
   return j;
 }
 
+}  // namespace
+
 double percentile(const std::vector<double>& sorted, double p) {
   const double h = (static_cast<double>(sorted.size()) - 1.0) * p;
   const std::size_t lo = static_cast<std::size_t>(std::floor(h));
   if (lo + 1 >= sorted.size()) return sorted.back();
   return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[lo + 1] - sorted[lo]);
 }
-
-}  // namespace
 
 Stats::Stats(const CampaignPlan& plan)
     : values(metric_names().size()),

@@ -23,6 +23,10 @@ struct Stats {
   void add(const std::string& line);
 };
 
+/// The p-quantile (p in [0, 1]) of non-empty sorted values, interpolated linearly between the
+/// order statistics at (n - 1) p (Hyndman and Fan 1996, definition 7).
+double percentile(const std::vector<double>& sorted, double p);
+
 /// The grid and vary specification, as in campaign.json and campaign.lock.json.
 nlohmann::ordered_json spec_json(const CampaignPlan& plan);
 

@@ -1,0 +1,69 @@
+#pragma once
+// Steady states of the 3-DOF model of eqs. (3)-(5): the inputs that hold a surge speed on a
+// straight line or on a turn of given curvature, the sway and sideslip of that turn, and the check
+// of such a demand against the actuator limits. The field battery's feasibility check
+// (docs/field.md, "Feasibility") is built from these; scenario warnings may use them too.
+#include <string>
+#include <vector>
+
+#include "coxswain/core/types.hpp"
+#include "coxswain/vessel/vessel_model.hpp"
+
+namespace coxswain {
+
+/// A steady turn: constant body velocities (u, v, r) with r = kappa U, U = sqrt(u^2 + v^2), so
+/// that the vessel runs along a circle of curvature kappa at surge speed u.
+struct SteadyTurn {
+  bool exists = false;      // false: the sway balance has no solution (|sin beta| >= 1)
+  double u = 0.0, v = 0.0;  // body velocities (m/s)
+  double r = 0.0;           // yaw rate (rad/s), the sign of kappa
+  double beta = 0.0;        // sideslip atan2(v, u) (rad)
+  double tau_u = 0.0;       // surge force that holds the turn (N)
+  double tau_r = 0.0;       // yaw moment that holds the turn (N m)
+};
+
+/// The steady turn of the plant (nominal parameters `p` with the deviation `dev` of Remark 1) at
+/// surge speed u >= 0 on a path of signed curvature kappa (1/m; > 0 turns clockwise, to
+/// starboard; 0 is a straight line), without disturbance. With every acceleration of eq. (4)
+/// zero:
+///   sway   0 = -m11 u r - d22 v          ->  v = -m11 u r / d22, and with r = kappa U:
+///                                            sin(beta) = v / U = -m11 kappa u / d22
+///   surge  tau_u = (1 + k_u) (d11 u - m22 v r)
+///   yaw    tau_r = (1 + k_r) (d33 r - (m11 - m22) u v)
+/// (the deviation scales f of eq. (5), and f_v = 0 holds whatever k_v is).
+SteadyTurn steady_turn(const VesselParams& p, double u, double kappa,
+                       const ModelDeviation& dev = {});
+
+/// The surge force that holds speed u on a straight line: (1 + k_u) d11 u (eq. 4 with
+/// du/dt = v = r = 0).
+double steady_surge_thrust(const VesselParams& p, double u, const ModelDeviation& dev = {});
+
+/// What following a path at surge speed u costs in steady state, in the worst case over the
+/// path: the steady turn at its largest curvature plus the largest disturbance on each axis.
+struct SteadyDemand {
+  SteadyTurn turn;        // at the largest curvature (exists = false: no steady turn)
+  double tau_u = 0.0;     // turn.tau_u + bound of b_u (N)
+  double tau_r = 0.0;     // |turn.tau_r| + bound of b_r (N m)
+  double sideslip = 0.0;  // |turn.beta| + atan(bound of b_v / (d22 u)) (rad): the steady sway of
+                          // the largest side force added to that of the turn
+};
+
+/// The demand of following a path of largest |curvature| kappa_max at surge speed u > 0 under a
+/// disturbance whose components never exceed `disturbance_bound` (N, N, N m; >= 0).
+SteadyDemand steady_demand(const VesselParams& p, const ModelDeviation& dev, double u,
+                           double kappa_max, const BodyForce& disturbance_bound);
+
+/// The thresholds of a feasibility check.
+struct FeasibilityThresholds {
+  double thrust_fraction = 0.8;  // share of the limit the steady inputs may use
+  double max_sideslip = 0.35;    // rad: Assumption 3's small sideslip (docs/field.md)
+};
+
+/// Why `demand` does not fit `limits` (one sentence per shortfall, with the numbers); empty when
+/// it fits: the steady surge force within thrust_fraction of tau_u_max, the steady yaw moment
+/// within thrust_fraction of the smaller of |tau_r_min| and tau_r_max (a path may turn either
+/// way), the sideslip within max_sideslip, and a steady turn that exists.
+std::vector<std::string> steady_shortfalls(const SteadyDemand& demand, const ActuatorLimits& limits,
+                                           const FeasibilityThresholds& thresholds = {});
+
+}  // namespace coxswain

@@ -1,0 +1,58 @@
+# The field battery: ordinary missions a user would try, generated from the grid of the `field`
+# section below and run by `coxswain field` (docs/field.md: the grid, the starts, the durations,
+# the feasibility check and the success criterion). The rest of the file is the scenario every
+# case starts from; each case sets the vessel, the path, the start, the speed, the disturbance and
+# the duration as --set overrides, so `coxswain field --case N` reruns any case.
+name: field-battery
+description: >-
+  The field battery of docs/field.md, every vessel preset on straight lines, the paper's sine,
+  circles and corner missions, starting on and off the path at every heading, at rest and
+  cruising, with and without disturbances, at half to twice the vessel's nominal speed.
+duration: 100             # s; each case sets its own (docs/field.md, "Starts and durations")
+control_period: 0.01      # s, as the paper's scenarios
+integrator:
+  method: rk4
+  substeps: 1
+vessel:
+  preset: paper-usv       # each case sets its own
+  deviation:              # Remark 1: the paper's "about 10 percent" of model deviation
+    k_u: 0.1
+    k_v: 0.1
+    k_r: 0.1
+controller:
+  type: aftc              # every gain at its default: the battery judges what a user gets
+output:
+  record_every: 10
+  lyapunov: false         # not judged; `--case N` runs faster without it
+
+field:
+  # One line per vessel preset: its name and the speed it is nominally commanded at (m/s).
+  vessels:
+    - {preset: paper-usv, speed: 1.0}    # the paper's u_d
+    - {preset: cybership2, speed: 0.2}   # (choice) a model-basin speed of the 1.255 m model ship
+  # Each path: a scenario path section (or a corner mission, generated), the distance sailed
+  # along it (m), besides the way from the start to the path, before the judged tail, and the
+  # path variable of the point the starts are placed from (start_theta, default 0).
+  paths:
+    - {name: straight, length: 100, path: {type: straight}}
+    - {name: sine, length: 150, path: {type: sine, amplitude: 20, wavelength: 20},  # Sec. 6.1.2
+       start_theta: 31.41592653589793}   # pi/2 lambda: starts placed from its first crest
+    - {name: circle, length: 160, path: {type: circle, radius: 50}}
+    - {name: corner-30, length: 200, corner: {turn_deg: 30, corner_radius: 20}}
+    - {name: corner-60, length: 200, corner: {turn_deg: 60, corner_radius: 20}}
+    - {name: corner-90, length: 200, corner: {turn_deg: 90, corner_radius: 20}}
+    - {name: corner-120, length: 200, corner: {turn_deg: 120, corner_radius: 20}}
+    - {name: corner-150, length: 200, corner: {turn_deg: 150, corner_radius: 20}}
+  offsets: [0, 10, 50, 200]                              # m from the path's start
+  headings_deg: [0, 45, 90, 135, 180, 225, 270, 315]     # from the path's tangent at its start
+  # Written for paper-usv's limits (reference_limits) and scaled to each vessel's own.
+  disturbances:
+    - {name: none}
+    - {name: paper-weak, preset: paper-weak}             # eq. (94)
+    - {name: paper-strong, preset: paper-strong}         # eq. (95)
+    - {name: bias, constant: {u: 20, v: 5, r: 10}}       # N, N, N m: 5 %, 1.25 %, 5 % of the limits
+  reference_limits: {tau_u_max: 400, tau_r_max: 200}
+  motions: [rest, cruising]                              # cycled over the grid
+  speed_factors: [0.5, 1, 1.5, 2]                        # cycled over the grid
+  margin_time_constants: 2                               # duration margin, in m11 / d11
+  feasibility: {thrust_fraction: 0.8, max_sideslip: 0.35}

@@ -1,0 +1,375 @@
+// Reading a battery's `field` section (field.hpp, docs/field.md "The battery file").
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "../../scenario/yaml_reader.hpp"
+#include "../campaign/plan.hpp"
+#include "../campaign/random.hpp"
+#include "coxswain/core/math.hpp"
+#include "coxswain/environment/disturbance.hpp"
+#include "coxswain/experiment/field.hpp"
+
+namespace coxswain {
+namespace {
+
+using detail::describe_node;
+using detail::format_double;
+using detail::MapReader;
+using detail::ReadContext;
+
+const std::vector<std::string> kMotions = {"rest", "cruising"};
+const std::vector<std::string> kDisturbancePresets = {"none", "paper-weak", "paper-strong"};
+
+/// Locates `issue` at `at` (when YAML knows where it is).
+void locate(InputIssue& issue, const YAML::Node& at) {
+  if (at.IsDefined() && at.Mark().line >= 0) {
+    issue.line = at.Mark().line + 1;
+    issue.column = at.Mark().column + 1;
+  }
+}
+
+/// A list of one kind of entry: a non-empty sequence, or an error.
+bool non_empty_list(const YAML::Node& n, const std::string& path, const std::string& what,
+                    ReadContext& ctx) {
+  if (n.IsSequence() && n.size() > 0) return true;
+  ctx.error(n, path,
+            "found " + (n.IsSequence() ? std::string("an empty list") : describe_node(n)) +
+                ", expected a non-empty list of " + what);
+  return false;
+}
+
+/// A list of numbers in `range`, each given once.
+void read_numbers(MapReader& r, const char* key, const std::string& what, Range range,
+                  std::vector<double>& out) {
+  ReadContext& ctx = r.context();
+  const std::string path = r.key_path(key);
+  const YAML::Node n = r.node(key);
+  if (!non_empty_list(n, path, what, ctx)) return;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string kp = path + "." + std::to_string(i);
+    double x = 0.0;
+    if (!detail::scalar_number(n[i], kp, ctx, x)) continue;
+    if (!range.contains(x)) {
+      ctx.error(n[i], kp, "found " + describe_node(n[i]) + ", expected " + range.describe());
+      continue;
+    }
+    if (std::find(out.begin(), out.end(), x) != out.end()) {
+      ctx.error(n[i], kp, "the value " + format_double(x) + " is listed twice");
+      continue;
+    }
+    out.push_back(x);
+  }
+}
+
+/// A name given once on its axis.
+bool unique_name(const std::string& name, std::set<std::string>& seen, const YAML::Node& at,
+                 const std::string& path, ReadContext& ctx) {
+  if (name.empty()) {
+    ctx.error(at, path, "expected a name (a non-empty text)");
+    return false;
+  }
+  if (!seen.insert(name).second) {
+    ctx.error(at, path, "the name '" + name + "' is given twice");
+    return false;
+  }
+  return true;
+}
+
+/// Calls read(entry, its key path, the names seen so far) for each entry of the list
+/// field.<key>, which must not be empty; with `map` not empty, only for the entries that are
+/// maps (the others are reported: expected `map`).
+template <class Read>
+void read_list(MapReader& f, const char* key, const std::string& what, const std::string& map,
+               Read&& read) {
+  ReadContext& ctx = f.context();
+  const YAML::Node n = f.node(key);
+  const std::string path = f.key_path(key);
+  if (!non_empty_list(n, path, what, ctx)) return;
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string kp = path + "." + std::to_string(i);
+    if (!map.empty() && !n[i].IsMap())
+      ctx.error(n[i], kp, "found " + describe_node(n[i]) + ", expected " + map);
+    else
+      read(n[i], kp, seen);
+  }
+}
+
+void read_vessels(MapReader& f, FieldSpec& spec) {
+  ReadContext& ctx = f.context();
+  std::vector<std::string> presets;
+  for (const auto& p : vessel_presets()) presets.emplace_back(p.name);
+  std::string list;
+  for (const auto& p : presets) list += (list.empty() ? "" : ", ") + p;
+  read_list(f, "vessels", "vessels {preset, speed}", "{preset: NAME, speed: m/s}",
+            [&](const YAML::Node& e, const std::string& kp, std::set<std::string>& seen) {
+              MapReader v(e, kp, ctx);
+              FieldVessel vessel;
+              const YAML::Node preset = v.node("preset");
+              vessel.preset = preset.IsScalar() ? preset.Scalar() : "";
+              if (!find_vessel_preset(vessel.preset)) {
+                std::string msg =
+                    "found " + describe_node(preset) + ", expected a vessel preset (" + list + ")";
+                const std::string near = closest_match(vessel.preset, presets);
+                if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+                ctx.error(preset.IsDefined() ? preset : e, kp + ".preset", msg);
+                return;
+              }
+              if (!v.has("speed"))
+                ctx.error(e, kp + ".speed", "missing: the vessel's nominal speed (m/s, > 0)");
+              v.number("speed", vessel.nominal_speed, Range::positive(), "m/s", "nominal speed");
+              v.finish();
+              if (unique_name(vessel.preset, seen, preset, kp + ".preset", ctx))
+                spec.vessels.push_back(vessel);
+            });
+}
+
+/// One line of YAML for a node (flow style), to hand it to the loader as an override value.
+std::string flow_yaml(const YAML::Node& n) {
+  YAML::Emitter e;
+  e.SetMapFormat(YAML::Flow);
+  e.SetSeqFormat(YAML::Flow);
+  e << n;
+  return e.c_str();
+}
+
+/// A corner mission: a first leg along x, a turn of turn_deg to port, a long final leg.
+std::string corner_section(MapReader& c, FieldPath& path) {
+  double first = 100.0, final_leg = 1000.0, radius = 20.0, acceptance = 5.0;
+  c.number("turn_deg", path.turn_deg, Range::open(0.0, 180.0), "deg",
+           "course change at the corner (to port)");
+  c.number("first_leg", first, Range::positive(), "m", "length of the leg before the corner");
+  c.number("final_leg", final_leg, Range::positive(), "m", "length of the leg after it");
+  c.number("corner_radius", radius, Range::nonnegative(), "m", "fillet radius");
+  c.number("acceptance_radius", acceptance, Range::positive(), "m", "waypoint acceptance");
+  const double a = path.turn_deg * kPi / 180.0;
+  const double x2 = first + final_leg * std::cos(a), y2 = -final_leg * std::sin(a);
+  return "{type: waypoints, points: [[0, 0], [" + format_double(first) + ", 0], [" +
+         format_double(x2) + ", " + format_double(y2) +
+         "]], corner_radius: " + format_double(radius) +
+         ", acceptance_radius: " + format_double(acceptance) + "}";
+}
+
+void read_paths(MapReader& f, FieldSpec& spec, std::vector<YAML::Node>& nodes) {
+  ReadContext& ctx = f.context();
+  read_list(
+      f, "paths", "paths {name, length, path or corner}",
+      "{name, length, path: {...}} or {name, length, corner: {turn_deg, ...}}",
+      [&](const YAML::Node& e, const std::string& kp, std::set<std::string>& seen) {
+        MapReader p(e, kp, ctx);
+        FieldPath path;
+        p.text("name", path.name, "name of the path in the reports");
+        p.number("length", path.length, Range::positive(), "m", "distance sailed before the tail");
+        p.number("start_theta", path.start_theta, Range::any(), "m",
+                 "path variable of the point the starts are placed from");
+        const bool has_path = p.has("path"), has_corner = p.has("corner");
+        const std::size_t before = ctx.issues.size();
+        if (has_path == has_corner) {
+          ctx.error(e, kp, "expected exactly one of path (a scenario path section) and corner");
+        } else if (has_path) {
+          const YAML::Node section = p.node("path");
+          if (!section.IsMap()) {
+            ctx.error(section, kp + ".path",
+                      "found " + describe_node(section) +
+                          ", expected a path section, e.g. "
+                          "{type: circle, radius: 50}");
+          } else {
+            path.section = flow_yaml(section);
+            const YAML::Node type = section["type"];
+            path.type = type.IsScalar() ? type.Scalar() : "straight";
+          }
+        } else {
+          MapReader c(p.node("corner"), kp + ".corner", ctx);
+          path.section = corner_section(c, path);
+          path.type = "waypoints";
+          c.finish();
+        }
+        p.finish();
+        if (ctx.issues.size() != before) return;
+        if (!unique_name(path.name, seen, p.key_node("name").IsDefined() ? p.node("name") : e,
+                         kp + ".name", ctx))
+          return;
+        spec.paths.push_back(path);
+        nodes.push_back(e);
+      });
+}
+
+void read_disturbances(MapReader& f, FieldSpec& spec) {
+  ReadContext& ctx = f.context();
+  read_list(f, "disturbances", "disturbances {name, preset, constant}",
+            "{name, preset, constant: {u, v, r}}",
+            [&](const YAML::Node& e, const std::string& kp, std::set<std::string>& seen) {
+              MapReader d(e, kp, ctx);
+              FieldDisturbance dist;
+              d.text("name", dist.name, "name of the disturbance in the reports");
+              const YAML::Node preset = d.node("preset");
+              if (preset.IsDefined()) {
+                dist.preset = preset.IsScalar() ? preset.Scalar() : "";
+                if (!find_disturbance_preset(dist.preset)) {
+                  std::string msg =
+                      "found " + describe_node(preset) +
+                      ", expected a disturbance preset (none, paper-weak, paper-strong)";
+                  const std::string near = closest_match(dist.preset, kDisturbancePresets);
+                  if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+                  ctx.error(preset, kp + ".preset", msg);
+                }
+              }
+              MapReader c(d.node("constant"), kp + ".constant", ctx);
+              c.number("u", dist.constant.u, Range::any(), "N", "constant surge force");
+              c.number("v", dist.constant.v, Range::any(), "N", "constant sway force");
+              c.number("r", dist.constant.r, Range::any(), "N m", "constant yaw moment");
+              c.finish();
+              d.finish();
+              if (unique_name(dist.name, seen, d.key_node("name").IsDefined() ? d.node("name") : e,
+                              kp + ".name", ctx))
+                spec.disturbances.push_back(dist);
+            });
+}
+
+void read_motions(MapReader& f, FieldSpec& spec) {
+  ReadContext& ctx = f.context();
+  read_list(f, "motions", "motions (rest, cruising)", "",
+            [&](const YAML::Node& e, const std::string& kp, std::set<std::string>& seen) {
+              const std::string m = e.IsScalar() ? e.Scalar() : "";
+              if (std::find(kMotions.begin(), kMotions.end(), m) == kMotions.end()) {
+                std::string msg = "found " + describe_node(e) + ", expected rest or cruising";
+                const std::string near = closest_match(m, kMotions);
+                if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+                ctx.error(e, kp, msg);
+                return;
+              }
+              if (unique_name(m, seen, e, kp, ctx)) spec.motions.push_back(m);
+            });
+}
+
+/// Checks each path section with the loader (path=... as an override on the battery's scenario),
+/// reporting its problems at the path's entry in the battery.
+void check_paths(const FieldSpec& spec, const std::vector<YAML::Node>& nodes,
+                 std::vector<InputIssue>& issues) {
+  for (std::size_t i = 0; i < spec.paths.size(); ++i) {
+    std::vector<std::string> ov = {"path=" + spec.paths[i].section};
+    try {
+      (void)load_scenario_text(spec.text, spec.source, ov);
+    } catch (const ScenarioError& e) {
+      for (const InputIssue& is : e.issues()) {
+        if (is.key_path != "path" && is.key_path.rfind("path.", 0) != 0) continue;
+        InputIssue mapped;
+        mapped.file = spec.source;
+        const std::string sub = is.key_path.size() > 4 ? is.key_path.substr(4) : "";
+        const std::string base = "field.paths." + std::to_string(i);
+        mapped.key_path = base + (nodes[i]["path"].IsDefined() ? ".path" : ".corner") + sub;
+        std::string msg = is.message;
+        const auto from = msg.find(" (from --set ");
+        if (from != std::string::npos) msg.erase(from, msg.find(')', from) + 1 - from);
+        mapped.message = msg;
+        locate(mapped, nodes[i]);
+        issues.push_back(std::move(mapped));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+const char* field_axis_name(FieldAxis axis) {
+  static const char* const names[kFieldAxes] = {"vessel",      "path",   "offset", "heading",
+                                                "disturbance", "motion", "speed"};
+  return names[static_cast<std::size_t>(axis)];
+}
+
+std::size_t FieldSpec::axis_size(FieldAxis axis) const {
+  const std::size_t sizes[kFieldAxes] = {vessels.size(),      paths.size(),        offsets.size(),
+                                         headings_deg.size(), disturbances.size(), motions.size(),
+                                         speed_factors.size()};
+  return sizes[static_cast<std::size_t>(axis)];
+}
+
+std::string FieldSpec::axis_value(FieldAxis axis, std::size_t i) const {
+  switch (axis) {
+    case FieldAxis::vessel:
+      return vessels[i].preset;
+    case FieldAxis::path:
+      return paths[i].name;
+    case FieldAxis::offset:
+      return format_double(offsets[i]);
+    case FieldAxis::heading:
+      return format_double(headings_deg[i]);
+    case FieldAxis::disturbance:
+      return disturbances[i].name;
+    case FieldAxis::motion:
+      return motions[i];
+    case FieldAxis::speed:
+      return format_double(speed_factors[i]);
+  }
+  return "";
+}
+
+FieldSpec read_field_spec(const std::string& battery, const std::vector<std::string>& overrides) {
+  FieldSpec spec;
+  spec.battery = battery;
+  spec.overrides = overrides;
+  const detail::ScenarioText st = detail::resolve_scenario(battery);
+  spec.text = st.text;
+  spec.source = st.source;
+  for (const auto& o : overrides)
+    if (o.rfind("field", 0) == 0 && (o.size() == 5 || o[5] == '.' || o[5] == '='))
+      throw ScenarioError({{"--set", 0, 0, o.substr(0, o.find('=')),
+                            "the field section cannot be changed by --set; edit a copy of the "
+                            "battery file instead"}});
+  // The scenario itself, with the user's overrides: every problem outside the field section.
+  const Scenario base = load_scenario_text(spec.text, spec.source, overrides);
+  spec.name = base.name;
+
+  ReadContext ctx;
+  ctx.file = spec.source;
+  YAML::Node root = YAML::Load(spec.text);  // parsed once already by the loader: no syntax error
+  const YAML::Node section = root.IsMap() ? root["field"] : YAML::Node();
+  if (!section.IsDefined() || !section.IsMap()) {
+    InputIssue i{spec.source, 0, 0, "field",
+                 section.IsDefined()
+                     ? "found " + describe_node(section) + ", expected a map of the battery's axes"
+                     : "the scenario has no field section: not a battery "
+                       "(docs/field.md; the shipped one is field/battery)"};
+    locate(i, section);
+    throw ScenarioError({i});
+  }
+  MapReader f(section, "field", ctx);
+  std::vector<YAML::Node> path_nodes;
+  read_vessels(f, spec);
+  read_paths(f, spec, path_nodes);
+  read_numbers(f, "offsets", "distances from the path (m, >= 0)", Range::nonnegative(),
+               spec.offsets);
+  read_numbers(f, "headings_deg", "headings relative to the path (deg)", Range::any(),
+               spec.headings_deg);
+  read_disturbances(f, spec);
+  read_motions(f, spec);
+  read_numbers(f, "speed_factors", "factors of the nominal speed (> 0)", Range::positive(),
+               spec.speed_factors);
+  {
+    MapReader ref(f.node("reference_limits"), "field.reference_limits", ctx);
+    ref.number("tau_u_max", spec.reference_tau_u_max, Range::positive(), "N",
+               "surge limit the disturbances are written for");
+    ref.number("tau_r_max", spec.reference_tau_r_max, Range::positive(), "N m",
+               "yaw limit the disturbances are written for");
+    ref.finish();
+  }
+  f.number("margin_time_constants", spec.margin_time_constants, Range::nonnegative(), "-",
+           "duration margin in surge time constants m11 / d11");
+  {
+    MapReader fe(f.node("feasibility"), "field.feasibility", ctx);
+    fe.number("thrust_fraction", spec.feasibility.thrust_fraction, Range::positive(), "-",
+              "share of each limit the steady inputs may use");
+    fe.number("max_sideslip", spec.feasibility.max_sideslip, Range::positive(), "rad",
+              "largest steady sideslip");
+    fe.finish();
+  }
+  f.finish();
+  if (ctx.issues.empty()) check_paths(spec, path_nodes, ctx.issues);
+  if (!ctx.issues.empty()) throw ScenarioError(std::move(ctx.issues));
+  return spec;
+}
+
+}  // namespace coxswain
