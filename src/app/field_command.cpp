@@ -50,11 +50,12 @@ int run_one_case(const FieldArgs& a, const std::vector<std::string>& types) {
       std::printf("infeasible %s (the battery does not run this case)\n", why.c_str());
   const CompareResult cr = compare_controllers(s, types, out);
   std::printf("\n%s\n", cr.markdown.c_str());
-  bool diverged = false;
+  bool diverged = false, faulted = false;
   for (const auto& run : cr.runs) {
     EvaluationRow row;
-    row.status =
-        run.result.status == RunStatus::ok ? EvaluationStatus::ok : EvaluationStatus::diverged;
+    row.status = run.result.status == RunStatus::ok        ? EvaluationStatus::ok
+                 : run.result.status == RunStatus::faulted ? EvaluationStatus::faulted
+                                                           : EvaluationStatus::diverged;
     row.fault_periods = static_cast<std::uint64_t>(run.result.fault_periods);
     for (const auto& [name, v] : metric_list(run.result.metrics)) row.metrics.push_back(v);
     const auto failures = field_failures(row);
@@ -62,11 +63,12 @@ int run_one_case(const FieldArgs& a, const std::vector<std::string>& types) {
     for (const auto& f : failures) list += (list.empty() ? "" : ", ") + f;
     std::printf("%-10s %s\n", run.controller.c_str(),
                 failures.empty() ? "succeeds" : ("fails: " + list).c_str());
-    diverged = diverged || run.result.status != RunStatus::ok;
+    diverged = diverged || run.result.status == RunStatus::diverged;
+    faulted = faulted || run.result.status == RunStatus::faulted;
   }
   std::printf("written    %s/compare.md, %s/<controller>/timeseries.csv and summary.json\n",
               out.c_str(), out.c_str());
-  return diverged ? kDiverged : kOk;
+  return diverged ? kDiverged : (faulted ? kFaulted : kOk);
 }
 
 }  // namespace

@@ -78,7 +78,7 @@ ordered_json quantile(const std::vector<double>& sorted, double p) {
 /// One controller's results.
 struct Group {
   Count total;
-  std::uint64_t ok = 0, diverged = 0, invalid = 0;
+  std::uint64_t ok = 0, faulted = 0, diverged = 0, invalid = 0;
   std::vector<std::vector<Count>> by;  // per breakdown, per value
   std::vector<std::pair<std::string, std::uint64_t>> failed_criteria;
   std::vector<std::vector<double>> metrics;  // per kSummaryMetrics, over ok runs, sorted
@@ -100,6 +100,7 @@ Group group_of(const FieldResult& r, std::size_t k, const std::vector<Breakdown>
     ++g.total.runs;
     g.total.succeeded += ok;
     g.ok += run.row.status == EvaluationStatus::ok;
+    g.faulted += run.row.status == EvaluationStatus::faulted;
     g.diverged += run.row.status == EvaluationStatus::diverged;
     g.invalid += run.row.status == EvaluationStatus::invalid;
     for (std::size_t b = 0; b < bds.size(); ++b) {
@@ -264,7 +265,8 @@ void field_report(FieldResult& r) {
     c["runs"] = g.total.runs;
     c["succeeded"] = g.total.succeeded;
     c["success_rate"] = g.total.rate();
-    c["status"] = {{"ok", g.ok}, {"diverged", g.diverged}, {"invalid", g.invalid}};
+    c["status"] = {
+        {"ok", g.ok}, {"faulted", g.faulted}, {"diverged", g.diverged}, {"invalid", g.invalid}};
     ordered_json fc;
     for (const auto& [name, n] : g.failed_criteria) fc[name] = n;
     c["failed_criteria"] = fc;
