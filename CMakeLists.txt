@@ -41,6 +41,17 @@ include(CMakePackageConfigHelpers)
 
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# NLopt: the optimizers of `coxswain tune` (docs/tune.md). Debian: libnlopt-cxx-dev.
+find_package(NLopt CONFIG QUIET)
+if(TARGET NLopt::nlopt)
+  set(COXSWAIN_NLOPT NLopt::nlopt)
+elseif(TARGET NLopt::nlopt_cxx)
+  set(COXSWAIN_NLOPT NLopt::nlopt_cxx)
+else()
+  message(FATAL_ERROR "coxswain needs NLopt (the optimizers of `coxswain tune`): install "
+                      "libnlopt-cxx-dev (tools/install-deps.sh), or point NLopt_DIR at its "
+                      "NLoptConfig.cmake")
+endif()
 
 add_library(coxswain_warnings INTERFACE)
 target_compile_options(coxswain_warnings INTERFACE -Wall -Wextra -Wpedantic)
@@ -61,7 +72,7 @@ add_library(coxswain::coxswain ALIAS coxswain)
 target_include_directories(coxswain PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(coxswain PRIVATE yaml-cpp nlohmann_json::nlohmann_json
+target_link_libraries(coxswain PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${COXSWAIN_NLOPT}
                       $<BUILD_INTERFACE:coxswain_warnings>)
 target_compile_definitions(coxswain PRIVATE
   COXSWAIN_VERSION="${PROJECT_VERSION}")

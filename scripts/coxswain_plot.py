@@ -4,13 +4,16 @@
 Usage:
     coxswain_plot.py DIR [--out FIGDIR] [--dpi N] [--format png|pdf|svg]
 
-DIR is detected as one of four layouts:
+DIR is detected as one of five layouts:
     RUN        DIR/timeseries.csv + DIR/summary.json
     COMPARE    DIR/compare.json + DIR/<controller>/{timeseries.csv,summary.json}
     REPRODUCE  DIR/tables.json + DIR/runs/<case>/<controller>/{timeseries.csv,summary.json}
     CAMPAIGN   DIR/runs.csv + DIR/campaign.json + DIR/campaign.lock.json: histograms, the
                metrics against each varied key, a success map, the worst runs replayed
                (coxswain_campaign_plot.py)
+    TUNE       DIR/evals.csv + DIR/best_vs_start/ (a COMPARE layout of the runs "start" and
+               "best"): objective.<fmt> (objective against evaluations, best so far), and the
+               panels of best_vs_start in FIGDIR/best_vs_start/
 
 Figures go to FIGDIR (default DIR/figures) as <panel>.<fmt> (RUN, COMPARE) or
 <case>/<panel>.<fmt> (REPRODUCE), panels a_path, b_errors, c_heading_surge,
@@ -823,6 +826,49 @@ def setup_matplotlib():
     return plt
 
 
+def plot_tune_objective(plt, evals_path, out_dir, fmt, dpi, umask):
+    """objective.<fmt>: every candidate's objective against its evaluation number, by stage,
+    and the best so far (coxswain tune's evals.csv)."""
+    import csv
+    try:
+        with open(evals_path, newline="") as f:
+            rows = list(csv.reader(f))
+    except OSError as e:
+        raise InputError(f"{evals_path}: cannot read: {e}") from None
+    if not rows or "objective" not in rows[0] or "stage" not in rows[0]:
+        raise InputError(f"{evals_path}: no 'objective' and 'stage' columns")
+    jo, js = rows[0].index("objective"), rows[0].index("stage")
+    try:
+        values = np.array([float(r[jo]) for r in rows[1:] if len(r) > jo])
+    except ValueError:
+        raise InputError(f"{evals_path}: column 'objective': not a number") from None
+    stages = [r[js] for r in rows[1:] if len(r) > jo]
+    fig, ax = plt.subplots(figsize=STYLE["figsize"])
+    n = np.arange(len(values))
+    for stage, colour in (("start", "black"), ("global", "tab:blue"), ("local", "tab:orange")):
+        pick = np.array([s == stage for s in stages], dtype=bool)
+        if pick.any():
+            ax.plot(n[pick], values[pick], "o", ms=3, color=colour, label=stage, alpha=0.7)
+    if len(values):
+        ax.step(n, np.minimum.accumulate(values), where="post", color="tab:red",
+                lw=STYLE["lw"], label="best so far")
+        if (values > 0).all():
+            ax.set_yscale("log")
+    ax.set_xlabel("candidate (evaluation)")
+    ax.set_ylabel("objective")
+    ax.set_title("coxswain tune: objective against evaluations")
+    legend(ax)
+    try:
+        import warnings
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            fig.tight_layout(pad=0.6)
+        make_dirs(out_dir)
+        save_atomic(fig, os.path.join(out_dir, f"objective.{fmt}"), fmt, dpi, umask)
+    finally:
+        plt.close(fig)
+
+
 def parse_args(argv):
     p = argparse.ArgumentParser(
         prog="coxswain_plot.py",
@@ -890,6 +936,19 @@ def main(argv=None):
         import coxswain_campaign_plot as cp
         if cp.is_campaign_dir(root):
             return main_campaign(root, out_root, args)
+    tune_evals = os.path.join(root, "evals.csv")
+    if os.path.isfile(tune_evals):            # TUNE: objective.<fmt>, then best_vs_start
+        try:
+            plt = setup_matplotlib()
+            plot_tune_objective(plt, tune_evals, out_root, args.format, args.dpi, _umask())
+        except InputError as e:
+            print(f"coxswain_plot: error: {e}", file=sys.stderr)
+            return EXIT_INPUT
+        except OutputError as e:
+            print(f"coxswain_plot: error: {e}", file=sys.stderr)
+            return EXIT_OUTPUT
+        root = os.path.join(root, "best_vs_start")
+        out_root = os.path.join(out_root, "best_vs_start")
     try:
         layout, job_dirs = discover(root)
         # Validate every summary.json and CSV header before writing anything;

@@ -25,6 +25,7 @@ from ._core import (
     Result,
     Scenario,
     ScenarioError,
+    Tuning,
     Vessel,
     VesselParams,
     VesselState,
@@ -40,12 +41,10 @@ from ._core import (
     run,
     shipped,
     shipped_text,
+    tune,
     vessel_presets,
     wrap_to_pi,
 )
-
-# coxswain.tune (gains for the user's vessel and mission, issue 13) will be bound here, from the
-# library's tuning entry point, once it exists; until then the name is absent on purpose.
 
 __all__ = [
     "ActuatorLimits",
@@ -63,6 +62,7 @@ __all__ = [
     "Result",
     "Scenario",
     "ScenarioError",
+    "Tuning",
     "Vessel",
     "VesselParams",
     "VesselState",
@@ -77,6 +77,7 @@ __all__ = [
     "run",
     "shipped",
     "shipped_text",
+    "tune",
     "vessel_presets",
     "wrap_to_pi",
 ]

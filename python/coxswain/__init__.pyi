@@ -341,3 +341,43 @@ def campaign(
     progress: Callable[[dict[str, int]], object] | None = None,
 ) -> Campaign:
     """Runs a scenario's campaign section as `coxswain campaign` does, with the GIL released."""
+
+
+class Tuning:
+    """A tuning run: the starting and the best gains, their objective, evals.csv as arrays."""
+    @property
+    def keys(self) -> list[str]: ...
+    @property
+    def start(self) -> dict[str, float]: ...
+    @property
+    def best(self) -> dict[str, float]: ...
+    @property
+    def objective(self) -> dict[str, float]: ...
+    @property
+    def evaluations(self) -> int: ...
+    @property
+    def resumed(self) -> int: ...
+    @property
+    def complete(self) -> bool: ...
+    @property
+    def markdown(self) -> str: ...
+    @property
+    def tuned_files(self) -> list[str]: ...
+    @property
+    def columns(self) -> list[str]: ...
+    @property
+    def evals(self) -> dict[str, npt.NDArray[np.generic]]: ...
+    @property
+    def out(self) -> str: ...
+
+
+def tune(
+    spec: PathLike,
+    budget: int | None = None,
+    threads: int = 0,
+    out: PathLike | None = None,
+    resume: bool = False,
+    force: bool = False,
+    progress: Callable[[dict[str, object]], object] | None = None,
+) -> Tuning:
+    """Tunes gains as `coxswain tune SPEC` does (docs/tune.md), with the GIL released."""

@@ -20,6 +20,7 @@ void bind_vessel(py::module_& m);
 void bind_controllers(py::module_& m);
 void bind_run(py::module_& m);
 void bind_campaign(py::module_& m);
+void bind_tune(py::module_& m);
 
 /// A loaded scenario as Python sees it: the validated structs and how to load them again with
 /// more overrides (Scenario[key] = value re-runs the loader, so every change is validated as a
@@ -52,5 +53,24 @@ std::string path_string(const py::handle& p);
 
 /// pandas, or ImportError saying how to get it (to_pandas() of Result and Campaign).
 py::module_ import_pandas();
+
+/// A CSV file read by Python's csv module (runs.csv, evals.csv): the header and each column's
+/// cells (a short row is padded with empty cells).
+struct CsvColumns {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> cells;
+};
+CsvColumns read_csv_columns(const std::string& path);
+
+/// A directory removed, with what it holds, on every way out; `path` empty: none.
+struct TemporaryDir {
+  std::string path;
+  TemporaryDir() = default;
+  TemporaryDir(const TemporaryDir&) = delete;
+  TemporaryDir& operator=(const TemporaryDir&) = delete;
+  ~TemporaryDir();
+  /// Creates one with tempfile.mkdtemp(prefix=prefix) and returns its path.
+  const std::string& make(const char* prefix);
+};
 
 }  // namespace coxswain::python

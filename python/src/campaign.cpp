@@ -62,31 +62,10 @@ py::array column_array(const std::string& name, const std::vector<std::string>& 
 }
 
 void read_runs(const fs::path& runs_csv, CampaignTable& out) {
-  const py::module_ csv = py::module_::import("csv");
-  const py::object f = py::module_::import("io").attr("open")(
-      runs_csv.string(), "r", py::arg("newline") = "", py::arg("encoding") = "utf-8",
-      py::arg("errors") = "replace");
-  std::vector<std::vector<std::string>> cols;
-  try {
-    bool header = true;
-    for (const auto& row : csv.attr("reader")(f)) {
-      const auto cells = row.cast<std::vector<std::string>>();
-      if (header) {
-        out.columns = cells;
-        cols.resize(cells.size());
-        header = false;
-        continue;
-      }
-      for (std::size_t j = 0; j < cols.size(); ++j)
-        cols[j].push_back(j < cells.size() ? cells[j] : "");
-    }
-  } catch (...) {
-    f.attr("close")();
-    throw;
-  }
-  f.attr("close")();
-  for (std::size_t j = 0; j < cols.size(); ++j)
-    out.table[py::str(out.columns[j])] = column_array(out.columns[j], cols[j]);
+  const CsvColumns csv = read_csv_columns(runs_csv.string());
+  out.columns = csv.header;
+  for (std::size_t j = 0; j < csv.cells.size(); ++j)
+    out.table[py::str(out.columns[j])] = column_array(out.columns[j], csv.cells[j]);
 }
 
 py::dict counts_dict(const CampaignProgress& p) {
@@ -99,15 +78,6 @@ py::dict counts_dict(const CampaignProgress& p) {
   d["faulted"] = p.faulted;
   return d;
 }
-
-/// Removes a temporary directory on every way out.
-struct TemporaryDir {
-  fs::path path;
-  ~TemporaryDir() {
-    std::error_code ec;
-    if (!path.empty()) fs::remove_all(path, ec);
-  }
-};
 
 CampaignTable run(const py::object& scenario, const py::object& runs, const py::object& seed,
                   int threads, const py::object& set, const py::object& out, bool resume,
@@ -133,10 +103,7 @@ CampaignTable run(const py::object& scenario, const py::object& runs, const py::
   TemporaryDir temporary;
   if (out.is_none()) {
     if (resume) throw py::value_error("resume=True needs out=, the directory to complete");
-    temporary.path = py::module_::import("tempfile")
-                         .attr("mkdtemp")(py::arg("prefix") = "coxswain-campaign-")
-                         .cast<std::string>();
-    opt.out_dir = temporary.path.string();
+    opt.out_dir = temporary.make("coxswain-campaign-");
     opt.force = true;  // the fresh directory holds nothing to protect
   } else {
     opt.out_dir = path_string(out);

@@ -18,4 +18,5 @@ PYBIND11_MODULE(_core, m) {
   cp::bind_controllers(m);
   cp::bind_run(m);
   cp::bind_campaign(m);
+  cp::bind_tune(m);
 }

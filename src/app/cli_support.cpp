@@ -1,16 +1,30 @@
 // What the commands of the CLI share (cli_support.hpp).
 #include "cli_support.hpp"
 
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <memory>
 #include <new>
 #include <stdexcept>
 #include <system_error>
 
 #include "coxswain/experiment/output.hpp"
+#include "coxswain/experiment/transport.hpp"
 #include "coxswain/scenario/diagnostics.hpp"
 
+extern char** environ;
+
 namespace coxswain::cli {
+
+namespace fs = std::filesystem;
 
 /// Input problems are ScenarioErrors and output problems OutputErrors, each with a located
 /// message; the library throws nothing else on user input (tests/test_error_paths.cpp). What
@@ -87,33 +101,107 @@ void install_stop_handlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-void ProgressBar::update(const ProgressCounts& p) {
+void ProgressBar::draw(std::uint64_t done, std::uint64_t todo, double frac,
+                       const std::function<void(double, const std::string&)>& text) {
   if (!on_) return;
   const auto now = Clock::now();
-  if (drawn_ && p.done_now < p.todo_now && now - last_ < std::chrono::milliseconds(100)) return;
+  if (drawn_ && done < todo && now - last_ < std::chrono::milliseconds(100)) return;
   last_ = now;
   drawn_ = true;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double rate = elapsed > 0 ? static_cast<double>(p.done_now) / elapsed : 0.0;
-  const double eta = rate > 0 ? static_cast<double>(p.todo_now - p.done_now) / rate : -1.0;
-  const double frac = p.total ? static_cast<double>(p.done) / static_cast<double>(p.total) : 1.0;
+  const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
+  const double eta = rate > 0 ? static_cast<double>(todo - done) / rate : -1.0;
   constexpr int kWidth = 28;
   const int fill = static_cast<int>(frac * kWidth);
   std::string bar(static_cast<std::size_t>(fill), '#');
   bar.append(static_cast<std::size_t>(kWidth - fill), '.');
-  std::fprintf(
-      stderr,
-      "\r[%s] %llu/%llu %3.0f%%  %.1f runs/s  ETA %s  faulted %llu  diverged %llu  invalid %llu ",
-      bar.c_str(), static_cast<unsigned long long>(p.done),
-      static_cast<unsigned long long>(p.total), 100.0 * frac, rate, clock_text(eta).c_str(),
-      static_cast<unsigned long long>(p.faulted), static_cast<unsigned long long>(p.diverged),
-      static_cast<unsigned long long>(p.invalid));
+  std::fprintf(stderr, "\r[%s] ", bar.c_str());
+  text(rate, clock_text(eta));
   std::fflush(stderr);
+}
+
+void ProgressBar::update(const ProgressCounts& p) {
+  const double frac = p.total ? static_cast<double>(p.done) / static_cast<double>(p.total) : 1.0;
+  draw(p.done_now, p.todo_now, frac, [&](double rate, const std::string& eta) {
+    std::fprintf(
+        stderr,
+        "%llu/%llu %3.0f%%  %.1f runs/s  ETA %s  faulted %llu  diverged %llu  invalid %llu ",
+        static_cast<unsigned long long>(p.done), static_cast<unsigned long long>(p.total),
+        100.0 * frac, rate, eta.c_str(), static_cast<unsigned long long>(p.faulted),
+        static_cast<unsigned long long>(p.diverged), static_cast<unsigned long long>(p.invalid));
+  });
 }
 
 void ProgressBar::finish() {
   if (drawn_) std::fputc('\n', stderr);
   drawn_ = false;
+}
+
+int ranked_command([[maybe_unused]] int argc, [[maybe_unused]] char** argv, bool quiet,
+                   const std::function<int(CampaignTransport*, ProgressBar&, bool)>& body) {
+  const bool primary = launcher_rank() == 0;
+  std::unique_ptr<CampaignTransport> transport;
+  ProgressBar bar(!quiet && primary && ::isatty(STDERR_FILENO));
+  try {
+#ifdef COXSWAIN_WITH_MPI
+    transport = make_mpi_transport(argc, argv);
+#endif
+    return body(transport.get(), bar, primary);
+  } catch (...) {
+    bar.finish();
+    return report(std::current_exception(), primary);
+  }
+}
+
+namespace {
+/// The plotting script: $COXSWAIN_PLOT_SCRIPT, the source tree, or the install prefix.
+std::string plot_script() {
+  if (const char* env = std::getenv("COXSWAIN_PLOT_SCRIPT")) return env;
+  for (const char* dir : {COXSWAIN_SCRIPT_DIR, COXSWAIN_INSTALLED_SCRIPT_DIR}) {
+    fs::path p = fs::path(dir) / "coxswain_plot.py";
+    std::error_code ec;
+    if (fs::exists(p, ec)) return p.string();
+  }
+  return "";
+}
+
+}  // namespace
+
+/// Runs the plotting script on `dir` without a shell (a directory name may hold any byte, quotes
+/// included); its exit code 0/2 maps to ours, anything else to 4 (it prints its own messages).
+int run_plot(const std::string& dir) {
+  const std::string script = plot_script();
+  if (script.empty()) {
+    std::fprintf(stderr, "error: the plotting script coxswain_plot.py was not found\n");
+    return kOutputError;
+  }
+  // Debian's interpreter sees python3-matplotlib; the first python3 on PATH may not.
+  const char* py = std::getenv("COXSWAIN_PYTHON");
+  std::error_code ec;
+  const std::string python =
+      py ? py : (fs::exists("/usr/bin/python3", ec) ? "/usr/bin/python3" : "python3");
+  // A campaign's figures replay its worst runs with this very executable.
+  if (!std::getenv("COXSWAIN_EXE")) {
+    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) ::setenv("COXSWAIN_EXE", self.c_str(), 1);
+  }
+  std::vector<std::string> args = {python, script, dir};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::fflush(stdout);
+  pid_t pid = 0;
+  const int err = ::posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ);
+  if (err != 0) {
+    std::fprintf(stderr, "error: cannot start the plotting script with %s: %s\n", python.c_str(),
+                 std::strerror(err));
+    return kOutputError;
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return kOutputError;
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : kOutputError;
+  return code == 0 ? kOk : (code == 2 ? kInvalid : kOutputError);
 }
 
 }  // namespace coxswain::cli

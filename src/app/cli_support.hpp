@@ -1,13 +1,18 @@
 #pragma once
 // What the commands of the CLI share: exit codes, the mapping of exceptions to them, the stop
-// signals and the progress bar of long commands (campaign, field).
+// signals, the progress bar of long commands (campaign, field, tune) and the plotting script.
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdint>
 #include <exception>
+#include <functional>
 #include <string>
 #include <vector>
+
+namespace coxswain {
+class CampaignTransport;
+}
 
 namespace coxswain::cli {
 
@@ -35,17 +40,44 @@ struct ProgressCounts {
   std::uint64_t faulted = 0, diverged = 0, invalid = 0;
 };
 
-/// The progress bar on stderr: runs done, rate and ETA; redrawn at most 10 times a second.
+/// The progress bar on stderr, redrawn at most 10 times a second: a gauge, then a line of text.
 class ProgressBar {
  public:
   using Clock = std::chrono::steady_clock;
   explicit ProgressBar(bool on) : on_(on), start_(Clock::now()) {}
+  /// Runs: done, rate, ETA, faulted, diverged and invalid runs.
   void update(const ProgressCounts& p);
+  /// Any job: `done` of `todo` items of this invocation, `frac` of the whole job; `text` prints
+  /// the line after the gauge from the rate (items per second of this invocation) and the ETA.
+  void draw(std::uint64_t done, std::uint64_t todo, double frac,
+            const std::function<void(double rate, const std::string& eta)>& text);
   void finish();
 
  private:
   bool on_, drawn_ = false;
   Clock::time_point start_, last_;
 };
+
+/// A command that may run under mpirun (campaign, tune): only rank 0 speaks and draws the bar
+/// (unless `quiet`, or stderr is not a terminal); `body(transport, bar, primary)` gives the exit
+/// code, an exception the code of report(). `transport` is the MPI one in the MPI build, else null.
+int ranked_command(int argc, char** argv, bool quiet,
+                   const std::function<int(CampaignTransport*, ProgressBar&, bool primary)>& body);
+
+/// What campaigns and tuning runs take alike from their arguments: threads, the output directory
+/// (`default_out` if none), resume, force, the stop flag and the ranks.
+template <class Options, class Args>
+void set_job_options(Options& opt, const Args& a, const char* default_out,
+                     CampaignTransport* transport) {
+  opt.threads = a.threads;
+  opt.out_dir = a.out_dir.empty() ? default_out : a.out_dir;
+  opt.resume = a.resume;
+  opt.force = a.force;
+  opt.cancel = &g_stop;
+  opt.transport = transport;
+}
+
+/// Runs scripts/coxswain_plot.py on `dir` (`coxswain plot DIR`); returns the exit code.
+int run_plot(const std::string& dir);
 
 }  // namespace coxswain::cli

@@ -1,8 +1,6 @@
 // coxswain: the command-line tool. Thin: parses arguments, calls the library, maps outcomes to
 // exit codes (0 ok, 2 invalid input or usage, 3 simulation diverged, 4 output error, 5 the
 // controller faulted).
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -30,8 +28,7 @@
 #include "coxswain/scenario/parameter_docs.hpp"
 #include "coxswain/scenario/scenario.hpp"
 #include "field_command.hpp"
-
-extern char** environ;
+#include "tune_command.hpp"
 
 namespace fs = std::filesystem;
 using namespace coxswain;
@@ -111,54 +108,6 @@ std::vector<std::string> keys_tables() {
   return t;
 }
 
-/// The plotting script: $COXSWAIN_PLOT_SCRIPT, the source tree, or the install prefix.
-std::string plot_script() {
-  if (const char* env = std::getenv("COXSWAIN_PLOT_SCRIPT")) return env;
-  for (const char* dir : {COXSWAIN_SCRIPT_DIR, COXSWAIN_INSTALLED_SCRIPT_DIR}) {
-    fs::path p = fs::path(dir) / "coxswain_plot.py";
-    std::error_code ec;
-    if (fs::exists(p, ec)) return p.string();
-  }
-  return "";
-}
-
-/// Runs the plotting script on `dir` without a shell (a directory name may hold any byte, quotes
-/// included); its exit code 0/2 maps to ours, anything else to 4 (it prints its own messages).
-int run_plot(const std::string& dir) {
-  const std::string script = plot_script();
-  if (script.empty()) {
-    std::fprintf(stderr, "error: the plotting script coxswain_plot.py was not found\n");
-    return kOutputError;
-  }
-  // Debian's interpreter sees python3-matplotlib; the first python3 on PATH may not.
-  const char* py = std::getenv("COXSWAIN_PYTHON");
-  std::error_code ec;
-  const std::string python =
-      py ? py : (fs::exists("/usr/bin/python3", ec) ? "/usr/bin/python3" : "python3");
-  // A campaign's figures replay its worst runs with this very executable.
-  if (!std::getenv("COXSWAIN_EXE")) {
-    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-    if (!ec) ::setenv("COXSWAIN_EXE", self.c_str(), 1);
-  }
-  std::vector<std::string> args = {python, script, dir};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::fflush(stdout);
-  pid_t pid = 0;
-  const int err = ::posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ);
-  if (err != 0) {
-    std::fprintf(stderr, "error: cannot start the plotting script with %s: %s\n", python.c_str(),
-                 std::strerror(err));
-    return kOutputError;
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return kOutputError;
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : kOutputError;
-  return code == 0 ? kOk : (code == 2 ? kInvalid : kOutputError);
-}
-
 // ---------------------------------------------------------------- campaign
 
 /// The default --out of a replay: DIR/replay-INDEX.
@@ -224,72 +173,59 @@ struct CampaignArgs {
   std::uint64_t replay = 0;
 };
 
-int run_campaign_command([[maybe_unused]] int argc, [[maybe_unused]] char** argv,
-                         const CampaignArgs& a) {
-  const bool primary = launcher_rank() == 0;  // under mpirun only rank 0 speaks
-  std::unique_ptr<CampaignTransport> transport;
-  ProgressBar bar(!a.quiet && primary && ::isatty(STDERR_FILENO));
-  try {
-#ifdef COXSWAIN_WITH_MPI
-    transport = make_mpi_transport(argc, argv);
-#endif
-    CampaignOptions opt;
-    opt.scenario = a.scenario;
-    opt.overrides = a.sets;
-    if (a.runs_given) opt.runs = a.runs;
-    if (a.seed_given) opt.seed = a.seed;
-    opt.threads = a.threads;
-    opt.out_dir = a.out_dir.empty() ? "out/campaign" : a.out_dir;
-    opt.resume = a.resume;
-    opt.force = a.force;
-    opt.cancel = &g_stop;
-    opt.transport = transport.get();
-    opt.progress = [&bar](const CampaignProgress& p) {
-      bar.update({p.total, p.done, p.done_now, p.todo_now, p.faulted, p.diverged, p.invalid});
-    };
-    install_stop_handlers();
-    const CampaignResult r = run_campaign(opt);
-    bar.finish();
-    if (primary) {
-      const CampaignPlan& p = r.plan;
-      std::printf("campaign   %s: %llu runs (%llu grid point%s x %llu), seed %llu\n",
-                  p.name.c_str(), static_cast<unsigned long long>(p.total_runs),
-                  static_cast<unsigned long long>(p.grid_points), p.grid_points == 1 ? "" : "s",
-                  static_cast<unsigned long long>(p.runs_per_point),
-                  static_cast<unsigned long long>(p.seed));
-      std::printf(
-          "runs       %llu done (%llu resumed): ok %llu, faulted %llu, diverged %llu, invalid "
-          "%llu\n",
-          static_cast<unsigned long long>(r.counts.done),
-          static_cast<unsigned long long>(r.resumed), static_cast<unsigned long long>(r.counts.ok),
-          static_cast<unsigned long long>(r.counts.faulted),
-          static_cast<unsigned long long>(r.counts.diverged),
-          static_cast<unsigned long long>(r.counts.invalid));
-      if (!r.warned.empty()) {
-        std::printf("warnings  ");
-        for (std::size_t i = 0; i < r.warned.size(); ++i)
-          std::printf("%s %s in %llu run%s", i ? "," : "", r.warned[i].first.c_str(),
-                      static_cast<unsigned long long>(r.warned[i].second),
-                      r.warned[i].second == 1 ? "" : "s");
-        std::printf("\n");
-      }
-      std::printf("written    %s/runs.csv, %s/campaign.json\n", opt.out_dir.c_str(),
-                  opt.out_dir.c_str());
-      for (const auto& m : r.messages) std::fprintf(stderr, "invalid %s\n", m.c_str());
-      print_failures(r, opt.out_dir);
-      if (!r.complete)
-        std::fprintf(stderr, "stopped: %llu of %llu runs done; complete them with --resume\n",
-                     static_cast<unsigned long long>(r.counts.done),
-                     static_cast<unsigned long long>(r.counts.total));
-    }
-    if (!r.complete) return g_signal ? 128 + g_signal : 1;
-    if (r.counts.invalid) return kInvalid;
-    if (r.counts.diverged) return kDiverged;
-    return r.counts.faulted ? kFaulted : kOk;
-  } catch (...) {
-    bar.finish();
-    return report(std::current_exception(), primary);
-  }
+int run_campaign_command(int argc, char** argv, const CampaignArgs& a) {
+  return ranked_command(
+      argc, argv, a.quiet, [&](CampaignTransport* transport, ProgressBar& bar, bool primary) {
+        CampaignOptions opt;
+        opt.scenario = a.scenario;
+        opt.overrides = a.sets;
+        if (a.runs_given) opt.runs = a.runs;
+        if (a.seed_given) opt.seed = a.seed;
+        set_job_options(opt, a, "out/campaign", transport);
+        opt.progress = [&bar](const CampaignProgress& p) {
+          bar.update({p.total, p.done, p.done_now, p.todo_now, p.faulted, p.diverged, p.invalid});
+        };
+        install_stop_handlers();
+        const CampaignResult r = run_campaign(opt);
+        bar.finish();
+        if (primary) {
+          const CampaignPlan& p = r.plan;
+          std::printf("campaign   %s: %llu runs (%llu grid point%s x %llu), seed %llu\n",
+                      p.name.c_str(), static_cast<unsigned long long>(p.total_runs),
+                      static_cast<unsigned long long>(p.grid_points), p.grid_points == 1 ? "" : "s",
+                      static_cast<unsigned long long>(p.runs_per_point),
+                      static_cast<unsigned long long>(p.seed));
+          std::printf(
+              "runs       %llu done (%llu resumed): ok %llu, faulted %llu, diverged %llu, invalid "
+              "%llu\n",
+              static_cast<unsigned long long>(r.counts.done),
+              static_cast<unsigned long long>(r.resumed),
+              static_cast<unsigned long long>(r.counts.ok),
+              static_cast<unsigned long long>(r.counts.faulted),
+              static_cast<unsigned long long>(r.counts.diverged),
+              static_cast<unsigned long long>(r.counts.invalid));
+          if (!r.warned.empty()) {
+            std::printf("warnings  ");
+            for (std::size_t i = 0; i < r.warned.size(); ++i)
+              std::printf("%s %s in %llu run%s", i ? "," : "", r.warned[i].first.c_str(),
+                          static_cast<unsigned long long>(r.warned[i].second),
+                          r.warned[i].second == 1 ? "" : "s");
+            std::printf("\n");
+          }
+          std::printf("written    %s/runs.csv, %s/campaign.json\n", opt.out_dir.c_str(),
+                      opt.out_dir.c_str());
+          for (const auto& m : r.messages) std::fprintf(stderr, "invalid %s\n", m.c_str());
+          print_failures(r, opt.out_dir);
+          if (!r.complete)
+            std::fprintf(stderr, "stopped: %llu of %llu runs done; complete them with --resume\n",
+                         static_cast<unsigned long long>(r.counts.done),
+                         static_cast<unsigned long long>(r.counts.total));
+        }
+        if (!r.complete) return g_signal ? 128 + g_signal : 1;
+        if (r.counts.invalid) return kInvalid;
+        if (r.counts.diverged) return kDiverged;
+        return r.counts.faulted ? kFaulted : kOk;
+      });
 }
 
 }  // namespace
@@ -343,9 +279,9 @@ int main(int argc, char** argv) {
   reproduce->add_flag("--force", force, "overwrite earlier results in --out");
 
   auto* plot = app.add_subcommand(
-      "plot", "render the figures of a run, compare, reproduce or campaign directory");
+      "plot", "render the figures of a run, compare, reproduce, campaign or tune directory");
   std::string plot_dir;
-  plot->add_option("dir", plot_dir, "output directory of run, compare, reproduce or campaign")
+  plot->add_option("dir", plot_dir, "output directory of run, compare, reproduce, campaign or tune")
       ->required();
 
   auto* list = app.add_subcommand("list", "list the shipped scenarios");
@@ -387,6 +323,8 @@ int main(int argc, char** argv) {
 
   FieldArgs fa;
   auto* field = add_field_command(app, fa);
+  TuneArgs ta;
+  auto* tune = add_tune_command(app, ta);
 
   try {
     app.parse(argc, argv);
@@ -417,6 +355,7 @@ int main(int argc, char** argv) {
     if (*campaign && replay_opt->count() > 0)
       return run_replay_command(ca.scenario, ca.replay, ca.out_dir, ca.force);
     if (*field) return run_field_command(argc, argv, fa);
+    if (*tune) return run_tune_command(argc, argv, ta);
     if (*campaign) {
       ca.runs_given = runs_opt->count() > 0;
       ca.seed_given = seed_opt->count() > 0;

@@ -616,6 +616,31 @@ Scenario load_text(const std::string& yaml, const std::string& source,
 }
 }  // namespace
 
+std::string scenario_text_with(const std::string& yaml, const std::string& source,
+                               const std::vector<std::string>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(
+        {{source, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax error: " + e.msg}});
+  }
+  std::vector<InputIssue> issues;
+  for (const auto& o : overrides) {
+    std::string key, err;
+    try {
+      err = apply_override(root, o, key);
+    } catch (const YAML::Exception&) {
+      err = "--set '" + o + "': cannot be applied to this scenario's YAML tree";
+    }
+    if (!err.empty()) issues.push_back({source, 0, 0, key, err});
+  }
+  if (!issues.empty()) throw ScenarioError(std::move(issues));
+  YAML::Emitter e;
+  e << root;
+  return std::string(e.c_str()) + "\n";
+}
+
 Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError({{path, 0, 0, "", "cannot open the scenario file"}});

@@ -190,17 +190,21 @@ void MapReader::read_text(const char* key, std::string& out, const char*) {
 void MapReader::number(const char* key, double& out, Range range, const char* unit,
                        const char* doc) {
   read_number(key, out, range, unit, doc);
-  ctx_.record({key_path(key), ScenarioKey::Kind::number, out, is_auto(out) ? "auto" : ""});
+  ctx_.record({key_path(key), ScenarioKey::Kind::number, out, is_auto(out) ? "auto" : "", range});
 }
 
 void MapReader::integer(const char* key, int& out, int lo, int hi, const char* doc) {
   read_integer(key, out, lo, hi, doc);
-  ctx_.record({key_path(key), ScenarioKey::Kind::integer, static_cast<double>(out), {}});
+  ctx_.record({key_path(key),
+               ScenarioKey::Kind::integer,
+               static_cast<double>(out),
+               {},
+               Range::closed(lo, hi)});
 }
 
 void MapReader::flag(const char* key, bool& out, const char* doc) {
   read_flag(key, out, doc);
-  ctx_.record({key_path(key), ScenarioKey::Kind::flag, out ? 1.0 : 0.0, {}});
+  ctx_.record({key_path(key), ScenarioKey::Kind::flag, out ? 1.0 : 0.0, {}, {}});
 }
 
 void MapReader::unsigned64(const char* key, std::uint64_t& out, const char*) {
@@ -217,7 +221,7 @@ void MapReader::unsigned64(const char* key, std::uint64_t& out, const char*) {
       out = v;
   }
   // Recorded as its decimal text: a double cannot hold every 64-bit integer.
-  ctx_.record({key_path(key), ScenarioKey::Kind::text, 0.0, std::to_string(out)});
+  ctx_.record({key_path(key), ScenarioKey::Kind::text, 0.0, std::to_string(out), {}});
 }
 
 void MapReader::choice(const char* key, std::string& out,
@@ -227,12 +231,12 @@ void MapReader::choice(const char* key, std::string& out,
 }
 
 void MapReader::record_choice(const char* key, const std::string& value) {
-  ctx_.record({key_path(key), ScenarioKey::Kind::choice, 0.0, value});
+  ctx_.record({key_path(key), ScenarioKey::Kind::choice, 0.0, value, {}});
 }
 
 void MapReader::text(const char* key, std::string& out, const char* doc) {
   read_text(key, out, doc);
-  ctx_.record({key_path(key), ScenarioKey::Kind::text, 0.0, out});
+  ctx_.record({key_path(key), ScenarioKey::Kind::text, 0.0, out, {}});
 }
 
 void MapReader::degrees(const char* key, double& out_rad, Range range_deg, const char* doc) {

@@ -62,8 +62,3 @@ def test_everything_public_has_a_docstring():
                 if not member.startswith("_") and not (getattr(value, "__doc__", "") or "").strip():
                     missing.append(f"{name}.{member}")
     assert missing == []
-
-
-def test_tune_is_not_there_yet():
-    # Issue 13: coxswain.tune binds the library's tuner once it exists (docs/python.md).
-    assert not hasattr(coxswain, "tune")

@@ -9,6 +9,7 @@
 #include "coxswain/control/aftc.hpp"
 #include "coxswain/control/annc.hpp"
 #include "coxswain/control/los_pid.hpp"
+#include "coxswain/core/params.hpp"
 #include "coxswain/path/mission.hpp"
 #include "coxswain/path/path.hpp"
 #include "coxswain/scenario/diagnostics.hpp"
@@ -43,6 +44,7 @@ struct ScenarioKey {
   Kind kind = Kind::number;
   double number = 0.0;  // number and integer (in the key's unit: degrees for *_deg); flag: 0 or 1
   std::string text;     // choice and text; "auto" for a number left to its rule (number NaN)
+  Range range;          // number: the values the loader accepts (integer: [lo, hi]); else any
 };
 
 struct Scenario {
@@ -81,6 +83,11 @@ Scenario load_scenario(const std::string& name_or_file,
 /// The built-in defaults (the scenario `{}`, named "defaults"), with --set overrides: what
 /// `coxswain run --defaults` runs. An empty file is refused instead (docs/scenarios.md).
 Scenario default_scenario(const std::vector<std::string>& overrides = {});
+/// The YAML text of a scenario with `overrides` ("dotted.key=value", as --set applies them) written
+/// into it, e.g. tuned gains: what `coxswain run` of the text loads equals the scenario loaded
+/// with the overrides. Comments are not kept. Throws ScenarioError.
+std::string scenario_text_with(const std::string& yaml, const std::string& source,
+                               const std::vector<std::string>& overrides);
 /// Names of the shipped scenarios ("paper/straight-weak", ...).
 std::vector<std::string> shipped_scenarios();
 /// Text of a shipped data file beside the scenarios (a mission, "missions/harbour.plan"), or

@@ -1,0 +1,32 @@
+# AFTC for CyberShip II on a circle, from the paper's gains (made for a 200 kg vessel) as the
+# start (docs/tune.md). 16 draws of the start, the model deviation and the disturbance for the
+# tuner, 16 held out. The plant has no current yet: a body-frame disturbance stands in for one.
+#   coxswain tune examples/tune/cybership2-circle.tune.yaml --out out/tune-cs2
+name: cybership2-circle
+seed: 7
+budget: 300
+scenarios:
+  - scenario: cybership2-circle.yaml
+    draws: 16
+    held_out: 16
+    vary:
+      initial_state.y: {uniform: [-4, 0]}
+      vessel.deviation.k_r: {uniform: [-0.2, 0.2]}
+      environment.disturbance.u.constant: {uniform: [-0.2, 0.2]}
+      environment.disturbance.v.constant: {uniform: [-0.1, 0.1]}
+parameters:
+  - {key: controller.aftc.Delta, min: 1, max: 20, scale: log}
+  - {key: controller.aftc.k_psi, min: 0.5, max: 30, scale: log}
+  - {key: controller.aftc.k_r, min: 0.1, max: 20, scale: log}
+  - {key: controller.aftc.k_u, min: 0.5, max: 50, scale: log}
+  # The FCDO's sign gains bound the disturbance it expects (eq. 28): the paper's are above
+  # CyberShip II's actuator limits.
+  - {key: controller.aftc.d_bar_u, min: 0, max: 20}
+  - {key: controller.aftc.d_bar_r, min: 0, max: 10}
+objective:
+  terms: {iea_ye: 1, rms_ye_tail: 50, chatter_tau_u: 20, chatter_tau_r: 50}
+  aggregate: percentile
+  percentile: 90
+optimizer:
+  global: {algorithm: crs2_lm, fraction: 0.6}
+  local: {algorithm: bobyqa, initial_step: 0.1}
