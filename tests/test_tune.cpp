@@ -302,3 +302,42 @@ TEST(Tune, TheCliRefusesABadSpecWithExit2AndWritesNothing) {
 }
 
 }  // namespace
+
+// Every SPEC under examples/tune/ is accepted as it is shipped (its scenarios, bounds and draws
+// load), starts inside its bounds and holds draws out; the paper example starts from the paper's
+// published gains (Sec. 6), which docs/tuning.md compares the tuned ones against.
+TEST(Tune, TheShippedExamplesAreValidSpecs) {
+  const fs::path dir = fs::path(COXSWAIN_SOURCE_DIR) / "examples" / "tune";
+  std::size_t specs = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (!name.ends_with(".tune.yaml")) continue;
+    ++specs;
+    TuneSpec s;
+    try {
+      s = read_tune_spec(entry.path().string());
+    } catch (const ScenarioError& e) {
+      ADD_FAILURE() << name << ": " << e.what();
+      continue;
+    }
+    for (const auto& p : s.parameters) {
+      EXPECT_LT(p.min, p.max) << name << " " << p.key;
+      EXPECT_GE(p.start, p.min) << name << " " << p.key;
+      EXPECT_LE(p.start, p.max) << name << " " << p.key;
+    }
+    for (const auto& sc : s.scenarios) EXPECT_GE(sc.held_out, 1u) << name << " " << sc.label;
+    if (name.starts_with("paper-aftc")) {
+      ASSERT_EQ(s.parameters.size(), 5u) << name;
+      const std::vector<std::pair<std::string, double>> published = {{"controller.aftc.Delta", 10},
+                                                                     {"controller.aftc.k_beta", 6},
+                                                                     {"controller.aftc.k_psi", 12},
+                                                                     {"controller.aftc.k_r", 10},
+                                                                     {"controller.aftc.k_u", 25}};
+      for (std::size_t i = 0; i < published.size(); ++i) {
+        EXPECT_EQ(s.parameters[i].key, published[i].first) << name;
+        EXPECT_EQ(s.parameters[i].start, published[i].second) << name;
+      }
+    }
+  }
+  EXPECT_GE(specs, 5u);
+}
