@@ -9,6 +9,7 @@
 #include "coxswain/core/math.hpp"
 #include "coxswain/environment/disturbance.hpp"
 #include "coxswain/vessel/vessel_model.hpp"
+#include "coxswain/vessel/vessel_presets.hpp"
 
 using namespace coxswain;
 

@@ -25,6 +25,7 @@ Vessel vessel_from_preset(const std::string& name) {
     Vessel v;
     v.preset = name;
     v.truth.params = p->params;
+    v.truth.terms = p->terms;
     v.truth.limits = p->limits;
     return v;
   }
@@ -59,7 +60,9 @@ void bind_vessel(py::module_& m) {
       .def_readonly("preset", &Vessel::preset, "the preset it started from ('' if none)")
       .def_property(
           "params", [](const Vessel& v) { return v.truth.params; },
-          [](Vessel& v, const VesselParams& p) { v.truth.params = p; }, "true model (VesselParams)")
+          [](Vessel& v, const VesselParams& p) { v.truth.params = p; },
+          "true diagonal inertia and linear damping (VesselParams); the coupled and nonlinear "
+          "terms of a preset such as cybership2 stay as the preset has them")
       .def_property(
           "limits", [](const Vessel& v) { return v.truth.limits; },
           [](Vessel& v, const ActuatorLimits& l) { v.truth.limits = l; },
@@ -86,11 +89,12 @@ void bind_vessel(py::module_& m) {
           "derivative",
           [](const Vessel& v, const VesselState& s, std::pair<double, double> tau,
              std::array<double, 3> d) {
-            return state_derivative(v.truth.params, v.truth.deviation, s, {tau.first, tau.second},
-                                    {d[0], d[1], d[2]});
+            return maneuvering_derivative(v.truth.params, v.truth.terms, v.truth.deviation, s,
+                                          {tau.first, tau.second}, {d[0], d[1], d[2]});
           },
           py::arg("state"), py::arg("tau"), py::arg("disturbance") = std::array<double, 3>{},
-          "d/dt of the state, eqs. (3)-(4), for the applied tau and a disturbance (b_u, b_v, b_r).")
+          "d/dt of the state (eqs. 3-4, or the general model of docs/vessels.md), for the applied "
+          "tau and a disturbance (b_u, b_v, b_r).")
       .def(
           "step",
           [](const Vessel& v, const VesselState& s, std::pair<double, double> tau, double h,

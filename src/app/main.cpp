@@ -105,6 +105,7 @@ std::vector<std::string> keys_tables() {
   std::vector<std::string> t = controller_types();
   t.emplace_back("guidance");
   t.emplace_back("speed");
+  t.emplace_back("vessel");
   return t;
 }
 
@@ -290,8 +291,8 @@ int main(int argc, char** argv) {
       app.add_subcommand("keys", "print a controller's parameters (key, default, unit, range)");
   std::string keys_type = "aftc";
   keys->add_option("controller", keys_type,
-                   "aftc, annc or los-pid, guidance (the keys of controller.<type>.guidance) or "
-                   "speed (controller.speed)")
+                   "aftc, annc or los-pid, guidance (the keys of controller.<type>.guidance), "
+                   "speed (controller.speed) or vessel (the general model's terms)")
       ->check(CLI::IsMember(keys_tables()));
 
   CampaignArgs ca;

@@ -259,6 +259,11 @@ std::string summary_json(const Scenario& s, const RunArtifacts& run) {
                  {"tau_r_min", l.tau_r_min},
                  {"tau_r_max", l.tau_r_max}};
   j["vessel_preset"] = s.vessel_preset;
+  {  // the nominal model the controller was given (controller_context(), docs/vessels.md)
+    const VesselParams n = controller_context(s).nominal;
+    j["nominal_model"] = {{"m11", n.m11}, {"m22", n.m22}, {"m33", n.m33},
+                          {"d11", n.d11}, {"d22", n.d22}, {"d33", n.d33}};
+  }
   j["disturbance_preset"] = s.disturbance_preset;
   j["fault_periods"] = r.fault_periods;
   j["faults"] = {

@@ -59,8 +59,9 @@ std::string parameter_table_markdown(const std::string& type) {
   if (type == "los-pid") return table_of(LosPidParams{});
   if (type == "guidance") return table_of(GuidanceParams{});
   if (type == "speed") return table_of(SpeedParams{});
+  if (type == "vessel") return table_of(ManeuveringTerms{});
   throw std::invalid_argument("no parameter table '" + type +
-                              "' (aftc, annc, los-pid, guidance, speed)");
+                              "' (aftc, annc, los-pid, guidance, speed, vessel)");
 }
 
 }  // namespace coxswain

@@ -116,6 +116,15 @@ void read_integrator(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
   s.loop.integrator = method == "rk4" ? IntegratorMethod::rk4 : IntegratorMethod::euler;
 }
 
+void apply_vessel_preset(Scenario& s, const VesselPreset& p) {
+  s.vessel_preset = std::string(p.name);
+  s.truth.params = p.params;
+  s.truth.terms = p.terms;
+  s.truth.limits = p.limits;
+  s.vessel.length = p.length;
+  s.vessel.nominal_speed = p.nominal_speed;
+}
+
 void read_vessel(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
   MapReader r(n, "vessel", ctx);
   std::vector<std::string> names;
@@ -126,9 +135,7 @@ void read_vessel(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
   if (!r.refuse_empty("preset", "a vessel preset (" + preset_list + ")") && preset.IsDefined()) {
     const std::string name = preset.IsScalar() ? preset.Scalar() : "";
     if (auto p = find_vessel_preset(name)) {
-      s.vessel_preset = name;
-      s.truth.params = p->params;
-      s.truth.limits = p->limits;
+      apply_vessel_preset(s, *p);
     } else {
       std::string msg = "found " + detail::describe_node(preset) + ", expected a vessel preset (" +
                         preset_list + ")";
@@ -145,6 +152,16 @@ void read_vessel(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
   r.number("d11", p.d11, Range::positive(), "kg/s", "linear surge damping");
   r.number("d22", p.d22, Range::positive(), "kg/s", "linear sway damping");
   r.number("d33", p.d33, Range::positive(), "kg m^2/s", "linear yaw damping");
+  visit_params(r, s.truth.terms);  // the general model's further terms (docs/vessels.md)
+  // M = [m11 0 0; 0 m22 m23; 0 m23 m33] must be positive definite (a kinetic energy)
+  const ManeuveringTerms& t = s.truth.terms;
+  if (p.m22 > 0 && p.m33 > 0 && !(p.m22 * p.m33 - t.m23 * t.m23 > 0))
+    ctx.error(r.node("m23"), r.key_path("m23"),
+              "the mass matrix is not positive definite: m23^2 = " + std::to_string(t.m23 * t.m23) +
+                  " must be < m22 m33 = " + std::to_string(p.m22 * p.m33));
+  r.number("length", s.vessel.length, Range::positive(), "m", "overall length");
+  r.number("nominal_speed", s.vessel.nominal_speed, Range::positive(), "m/s",
+           "cruising speed the controllers' nominal surge damping is taken at");
   {
     MapReader lim(r.node("limits"), "vessel.limits", ctx);
     ActuatorLimits& l = s.truth.limits;
@@ -511,11 +528,7 @@ void read_output(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
 Scenario read_root(const YAML::Node& root, ReadContext& ctx) {
   Scenario s;
   s.file = ctx.file;
-  if (auto p = find_vessel_preset("paper-usv")) {
-    s.vessel_preset = "paper-usv";
-    s.truth.params = p->params;
-    s.truth.limits = p->limits;
-  }
+  if (auto p = find_vessel_preset("paper-usv")) apply_vessel_preset(s, *p);
   MapReader r(root, "", ctx);
   if (!r.valid()) return s;
   r.text("name", s.name, "scenario name");
@@ -699,8 +712,10 @@ ControllerContext controller_context(const Scenario& s) {
   ControllerContext ctx;
   ctx.path = s.path;
   ctx.route = s.route;
-  ctx.nominal = s.truth.params;  // the nominal model: the deviation stays on the truth side
-  ctx.limits = s.truth.limits;   // the vessel's own actuator limits
+  // The nominal model: diagonal, linear, of the vessel's own M and D at its nominal speed
+  // (nominal_diagonal()); the deviation and the coupled and nonlinear terms stay on the truth side.
+  ctx.nominal = nominal_diagonal(s.truth.params, s.truth.terms, s.vessel.nominal_speed);
+  ctx.limits = s.truth.limits;  // the vessel's own actuator limits
   ctx.control_period = s.loop.control_period;
   ctx.u_d = s.controller.u_d;
   ctx.speed = s.controller.speed;

@@ -165,8 +165,8 @@ bool ClosedLoop::step() {
     const PathPoint p = evaluate(controller_.context().path, g.theta);
     const auto signals = controller_.signal_values();
     // What an observer on the nominal model sees: d plus the deviation's force M k f (truth).
-    const NominalAccel f = nominal_accel(truth_.params, s.u, s.v, s.r);
-    const ModelDeviation& dev = truth_.deviation;
+    const NominalAccel f = maneuvering_accel(truth_.params, truth_.terms, s.u, s.v, s.r);
+    const BodyForce dev = deviation_force(truth_.params, truth_.terms, truth_.deviation, f);
     envelope_.close();  // the previous window, before the recorder may hand its row on
     double* row = recorder_->next_row();
     const double base[] = {t,
@@ -191,9 +191,9 @@ bool ClosedLoop::step() {
                            controller_.fault() ? 1.0 : 0.0,
                            p.x,
                            p.y,
-                           d.u + truth_.params.m11 * dev.k_u * f.f_u,
-                           d.v + truth_.params.m22 * dev.k_v * f.f_v,
-                           d.r + truth_.params.m33 * dev.k_r * f.f_r};
+                           d.u + dev.u,
+                           d.v + dev.v,
+                           d.r + dev.r};
     std::copy(std::begin(base), std::end(base), row);
     std::copy(signals.begin(), signals.end(), row + std::size(base));
     if (monitor_) row[std::size(base) + signals.size()] = v_mon;

@@ -81,6 +81,13 @@ TEST_P(NoAllocation, ClosedLoopAfterSetUp) {
     expect_no_allocation_in_loop(load_scenario(scenario, {"duration=50", "output.record_every=3"}),
                                  GetParam());
   }
+  // The general model with every CyberShip II term (coupled inertia, nonlinear damping).
+  SCOPED_TRACE("cybership2");
+  expect_no_allocation_in_loop(
+      load_scenario("paper/straight-weak",
+                    {"duration=50", "vessel.preset=cybership2", "controller.u_d=0.3",
+                     "environment.disturbance.preset=none"}),
+      GetParam());
   // The sensor model on, every channel noisy, biased, delayed, with dropouts and an outage: its
   // delay lines are preallocated, so it adds no allocation either.
   SCOPED_TRACE("with sensors");

@@ -47,13 +47,20 @@ struct ScenarioKey {
   Range range;          // number: the values the loader accepts (integer: [lo, hi]); else any
 };
 
+/// What describes the craft beyond its model (a preset's, or the scenario's own).
+struct VesselInfo {
+  double length = 3.0;         // m
+  double nominal_speed = 1.0;  // m/s: the controllers' nominal surge damping is taken here
+};
+
 struct Scenario {
   std::string file;  // where it was loaded from ("<built-in>" for the default)
   std::string name;
   std::string description;
   LoopConfig loop;            // duration, control period, integrator, recording, bounds, metrics
   std::string vessel_preset;  // name of the preset the vessel started from ("" if none)
-  PlantTruth truth;           // nominal parameters, deviation, limits, disturbance
+  PlantTruth truth;           // the vessel's model, deviation, limits, disturbance
+  VesselInfo vessel;          // length, nominal speed
   std::string disturbance_preset;
   VesselState initial;
   Path path = StraightLine{};
@@ -96,8 +103,9 @@ const char* shipped_file_text(const std::string& relative_path);
 /// YAML text of a shipped scenario, or nullptr.
 const char* shipped_scenario_text(const std::string& name);
 
-/// What the scenario's controller knows besides its measurements: path, route, nominal model,
-/// limits, control period, u_d.
+/// What a vessel's computer knows, for its controller: the path, the nominal model (the
+/// diagonal linear model of nominal_diagonal(), at the vessel's nominal speed), the actuator
+/// limits, the control period and the desired speed. Never the truth.
 ControllerContext controller_context(const Scenario& s);
 
 /// Builds the scenario's controller (or `type_override` if not empty) from what a vessel's

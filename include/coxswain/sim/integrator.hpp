@@ -5,7 +5,8 @@
 
 #include "coxswain/core/types.hpp"
 #include "coxswain/environment/disturbance.hpp"
-#include "coxswain/vessel/vessel_model.hpp"
+#include "coxswain/vessel/maneuvering_model.hpp"
+#include "coxswain/vessel/vessel_presets.hpp"
 
 namespace coxswain {
 
@@ -13,7 +14,8 @@ enum class IntegratorMethod { rk4, euler };
 
 /// The truth side of a simulation: what the controller never sees.
 struct PlantTruth {
-  VesselParams params;       // true nominal parameters
+  VesselParams params;       // true diagonal inertia and linear damping (eq. 4)
+  ManeuveringTerms terms;    // the general model's further terms (zero: the paper's eq. 4)
   ModelDeviation deviation;  // f_bar = (1 + k) f, Remark 1
   ActuatorLimits limits;     // true actuator limits, eq. (6)
   Disturbance disturbance;   // b(t), eqs. (94)-(95)
@@ -77,7 +79,7 @@ inline VesselState integrate_plant_with(const PlantTruth& truth, IntegratorMetho
                                         double h, Source&& source) {
   const double dt = h / substeps;
   auto f = [&](const VesselState& s, double c, double sn, const BodyForce& d) {
-    return state_derivative_cs(truth.params, truth.deviation, s, c, sn, tau, d);
+    return maneuvering_derivative_cs(truth.params, truth.terms, truth.deviation, s, c, sn, tau, d);
   };
   VesselState s = s0;
   BodyForce d_start = source(0);

@@ -1,9 +1,5 @@
 #pragma once
 #include <cmath>
-#include <optional>
-#include <string>
-#include <string_view>
-#include <vector>
 
 #include "coxswain/core/types.hpp"
 
@@ -77,17 +73,5 @@ inline VesselState state_derivative(const VesselParams& p, const ModelDeviation&
                                     const VesselState& s, const Wrench& tau, const BodyForce& d) {
   return state_derivative_cs(p, dev, s, std::cos(s.psi), std::sin(s.psi), tau, d);
 }
-
-/// A named vessel: nominal parameters and actuator limits.
-struct VesselPreset {
-  std::string_view name;
-  std::string_view source;
-  VesselParams params;
-  ActuatorLimits limits;
-};
-
-/// Shipped presets (docs/model.md gives sources and reasons).
-const std::vector<VesselPreset>& vessel_presets();
-std::optional<VesselPreset> find_vessel_preset(std::string_view name);
 
 }  // namespace coxswain

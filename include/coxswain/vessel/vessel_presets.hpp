@@ -1,0 +1,26 @@
+#pragma once
+// Named vessels: the model, the actuator limits and what describes the craft (length, nominal
+// speed). Sources, units and what each leaves out: docs/vessels.md.
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "coxswain/vessel/maneuvering_model.hpp"
+
+namespace coxswain {
+
+struct VesselPreset {
+  std::string_view name;
+  std::string_view source;
+  VesselParams params;     // diagonal inertia and linear damping (eq. 4)
+  ManeuveringTerms terms;  // the general model's further terms (zero: diagonal vessel)
+  ActuatorLimits limits;
+  double length = 0.0;         // m, overall length
+  double nominal_speed = 0.0;  // m/s, the cruising speed the nominal model is built for
+};
+
+/// Shipped presets (docs/vessels.md gives sources and reasons).
+const std::vector<VesselPreset>& vessel_presets();
+std::optional<VesselPreset> find_vessel_preset(std::string_view name);
+
+}  // namespace coxswain
