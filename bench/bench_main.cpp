@@ -19,10 +19,8 @@ Scenario paper_scenario(const char* name = "paper/straight-weak") {
   return load_scenario(name);
 }
 
-void BM_PlantRk4Step(benchmark::State& st) {
-  const Scenario s = paper_scenario();
-  VesselState x{0, 10, 0.3, 1.0, 0.1, 0.05};
-  const Wrench tau{80.0, 5.0};
+/// Plant RK4 steps of a scenario's truth from x under a constant input.
+void plant_steps(benchmark::State& st, const Scenario& s, VesselState x, const Wrench& tau) {
   double t = 0.0;
   for (auto _ : st) {
     x = integrate_plant(s.truth, IntegratorMethod::rk4, 1, t, x, tau, 0.01);
@@ -30,7 +28,31 @@ void BM_PlantRk4Step(benchmark::State& st) {
     benchmark::DoNotOptimize(x);
   }
 }
+void BM_PlantRk4Step(benchmark::State& st) {
+  plant_steps(st, paper_scenario(), {0, 10, 0.3, 1.0, 0.1, 0.05}, {80.0, 5.0});
+}
 BENCHMARK(BM_PlantRk4Step);
+/// The general 3-DOF model with every CyberShip II term (coupled inertia, nonlinear damping).
+void BM_PlantRk4StepCyberShip2(benchmark::State& st) {
+  plant_steps(st, default_scenario({"vessel.preset=cybership2"}), {0, 10, 0.3, 0.3, 0.02, 0.05},
+              {1.0, 0.1});
+}
+BENCHMARK(BM_PlantRk4StepCyberShip2);
+
+/// One RK4 step of the 6-DOF Otter (propeller dynamics included), turning.
+void BM_OtterRk4Step(benchmark::State& st) {
+  const OtterModel m = make_otter_model({});
+  OtterState x;
+  x.nu[0] = 1.5;
+  x.n[0] = 90.0;
+  x.n[1] = 60.0;
+  const double n[2] = {90.0, 60.0};
+  for (auto _ : st) {
+    x = otter_rk4_step(m, x, n, {}, 0.01);
+    benchmark::DoNotOptimize(x);
+  }
+}
+BENCHMARK(BM_OtterRk4Step);
 
 /// One controller update on measurements that move like a real run's.
 void controller_update(benchmark::State& st, const char* type) {
@@ -63,14 +85,14 @@ BENCHMARK(BM_UpdateAnnc);
 
 /// One closed-loop control period: AFTC update, saturation, one RK4 substep, recording every 10th
 /// period (the shipped scenario's decimation). The loop restarts when the 200 s run ends.
-void closed_loop_period(benchmark::State& st, const Scenario& s) {
-  auto c = make_controller(s, "aftc");
-  Recorder rec(record_columns(*c, nullptr, &s.loop), record_capacity(s.loop));
+void closed_loop_period(benchmark::State& st, const Scenario& s, const char* type = "aftc") {
+  auto c = make_controller(s, type);
+  Recorder rec(record_columns(*c, nullptr, &s.loop, &s.truth), record_capacity(s.loop));
   auto loop = std::make_unique<ClosedLoop>(s.loop, s.truth, s.initial, *c, &rec);
   for (auto _ : st) {
     if (!loop->step()) {
       st.PauseTiming();
-      rec = Recorder(record_columns(*c, nullptr, &s.loop), record_capacity(s.loop));
+      rec = Recorder(record_columns(*c, nullptr, &s.loop, &s.truth), record_capacity(s.loop));
       loop = std::make_unique<ClosedLoop>(s.loop, s.truth, s.initial, *c, &rec);
       st.ResumeTiming();
     }
@@ -85,6 +107,15 @@ void BM_ClosedLoopPeriodAftcSensors(benchmark::State& st) {
   closed_loop_period(st, load_scenario("paper/straight-weak", {"sensors.preset=gnss-compass"}));
 }
 BENCHMARK(BM_ClosedLoopPeriodAftcSensors);
+
+/// LOS-PID on the 6-DOF Otter: update, allocation, one Otter RK4 step, recording every period.
+void BM_ClosedLoopPeriodLosPidOtter(benchmark::State& st) {
+  closed_loop_period(st,
+                     default_scenario({"vessel.preset=otter", "controller.u_d=1.5",
+                                       "initial_state.y=10", "initial_state.u=1.5"}),
+                     "los-pid");
+}
+BENCHMARK(BM_ClosedLoopPeriodLosPidOtter);
 
 /// The measurement model alone: one period of the gnss-compass set (four channels).
 void BM_SensorMeasure(benchmark::State& st) {

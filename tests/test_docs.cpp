@@ -19,8 +19,8 @@ TEST(DocsParameterTables, MatchTheCode) {
   for (const auto& [type, doc] :
        {std::pair{"aftc", "docs/equations.md"}, std::pair{"annc", "docs/annc.md"},
         std::pair{"los-pid", "docs/controllers.md"}, std::pair{"guidance", "docs/guidance.md"},
-        std::pair{"speed", "docs/paths.md"},
-        std::pair{"vessel", "docs/vessels.md"}}) {
+        std::pair{"speed", "docs/paths.md"}, std::pair{"vessel", "docs/vessels.md"},
+        std::pair{"otter", "docs/vessels.md"}}) {
     const std::string text = read(doc);
     const std::string table = coxswain::parameter_table_markdown(type);
     EXPECT_NE(text.find(table), std::string::npos)

@@ -22,6 +22,10 @@ IntegratorMethod integrator_from(const std::string& name) {
 
 Vessel vessel_from_preset(const std::string& name) {
   if (auto p = find_vessel_preset(name)) {
+    if (p->otter)
+      throw py::value_error("vessel preset '" + name +
+                            "' is a 6-DOF model: Vessel steps the 3-DOF models only; run it "
+                            "through coxswain.run (docs/vessels.md)");
     Vessel v;
     v.preset = name;
     v.truth.params = p->params;
@@ -53,6 +57,10 @@ void bind_vessel(py::module_& m) {
       .def_static(
           "from_scenario",
           [](const ScenarioHandle& s) {
+            if (s.scenario->truth.otter)
+              throw py::value_error(
+                  "the scenario's vessel is the 6-DOF otter: Vessel steps the "
+                  "3-DOF models only; run it through coxswain.run");
             return Vessel{s.scenario->vessel_preset, s.scenario->truth};
           },
           py::arg("scenario"),

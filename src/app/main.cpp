@@ -106,6 +106,7 @@ std::vector<std::string> keys_tables() {
   t.emplace_back("guidance");
   t.emplace_back("speed");
   t.emplace_back("vessel");
+  t.emplace_back("otter");
   return t;
 }
 
@@ -292,7 +293,8 @@ int main(int argc, char** argv) {
   std::string keys_type = "aftc";
   keys->add_option("controller", keys_type,
                    "aftc, annc or los-pid, guidance (the keys of controller.<type>.guidance), "
-                   "speed (controller.speed) or vessel (the general model's terms)")
+                   "speed (controller.speed), vessel (the general model's terms) or otter "
+                   "(vessel.otter)")
       ->check(CLI::IsMember(keys_tables()));
 
   CampaignArgs ca;

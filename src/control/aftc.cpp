@@ -245,7 +245,7 @@ Wrench AftcController::update(const Measurement& m) {
                         (u_d_dot != 0.0 ? M.m11 * u_d_dot : 0.0);  // eq. (67) with u_d'
 
   st.command = {tau_uc, tau_rc};
-  const Wrench applied = saturate(st.command, ctx_.limits);  // eq. (6), own limits
+  const Wrench applied = ctx_.achievable(st.command);  // eq. (6), own limits (or set)
   st.delta_tau = {applied.tau_u - st.command.tau_u, applied.tau_r - st.command.tau_r};
 
   // ---- advance every state by forward Euler

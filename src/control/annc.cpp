@@ -165,7 +165,7 @@ Wrench AnncController::update(const Measurement& m) {
   if (u_d_dot != 0.0) cmd.tau_u += mp.m11 * u_d_dot;  // (A15) with u_d' (docs/paths.md)
 
   // Delta_tau = sat(tau_c) - tau_c, eq. (6) and errata, with the controller's own limits.
-  const Wrench applied = saturate(cmd, ctx_.limits);
+  const Wrench applied = ctx_.achievable(cmd);
 
   // ---- Advance every state by one forward-Euler step (into copies, committed below) ----------
   State next = x;

@@ -11,7 +11,7 @@ bool Controller::reject_nonfinite(const Measurement& m) {
 }
 
 Wrench Controller::safe_command() const {
-  return saturate(Wrench{0.0, 0.0}, ctx_.limits);
+  return ctx_.achievable(Wrench{0.0, 0.0});
 }
 
 }  // namespace coxswain

@@ -57,9 +57,16 @@ Wrench LosPidController::update(const Measurement& m) {
   // Anti-windup by conditional integration: integrate only while the command is inside the
   // limits, or when the error drives it back inside.
   double int_psi = int_psi_, int_u = int_u_;
-  const bool r_high = cmd.tau_r >= lim.tau_r_max, r_low = cmd.tau_r <= lim.tau_r_min;
+  bool r_high = cmd.tau_r >= lim.tau_r_max, r_low = cmd.tau_r <= lim.tau_r_min;
+  bool u_high = cmd.tau_u >= lim.tau_u_max, u_low = cmd.tau_u <= lim.tau_u_min;
+  if (ctx_.thrusters) {  // the achievable set: an axis is limited where it cuts the command
+    const Wrench a = ctx_.achievable(cmd);
+    r_high = a.tau_r < cmd.tau_r;
+    r_low = a.tau_r > cmd.tau_r;
+    u_high = a.tau_u < cmd.tau_u;
+    u_low = a.tau_u > cmd.tau_u;
+  }
   if (!(r_high && e_psi < 0.0) && !(r_low && e_psi > 0.0)) int_psi += h * e_psi;
-  const bool u_high = cmd.tau_u >= lim.tau_u_max, u_low = cmd.tau_u <= lim.tau_u_min;
   if (!(u_high && e_u < 0.0) && !(u_low && e_u > 0.0)) int_u += h * e_u;
   const GuidanceState next = guide_.next_state(g, h);
 

@@ -156,7 +156,7 @@ RunArtifacts run_scenario(const Scenario& s, const std::string& controller_type,
   run.warnings = step_size_warnings(s, run.controller);
   run.warning_kinds.assign(run.warnings.size(), kWarningStepSize);
   std::unique_ptr<RunMonitor> monitor = s.output.lyapunov ? make_monitor(*controller) : nullptr;
-  const auto columns = record_columns(*controller, monitor.get(), &s.loop);
+  const auto columns = record_columns(*controller, monitor.get(), &s.loop, &s.truth);
   const bool stream = s.output.stream && !out_dir.empty();
   const std::string csv_path = (fs::path(out_dir) / "timeseries.csv").string();
   if (!stream) {

@@ -60,8 +60,9 @@ std::string parameter_table_markdown(const std::string& type) {
   if (type == "guidance") return table_of(GuidanceParams{});
   if (type == "speed") return table_of(SpeedParams{});
   if (type == "vessel") return table_of(ManeuveringTerms{});
+  if (type == "otter") return table_of(OtterParams{});
   throw std::invalid_argument("no parameter table '" + type +
-                              "' (aftc, annc, los-pid, guidance, speed, vessel)");
+                              "' (aftc, annc, los-pid, guidance, speed, vessel, otter)");
 }
 
 }  // namespace coxswain

@@ -123,6 +123,39 @@ void apply_vessel_preset(Scenario& s, const VesselPreset& p) {
   s.truth.limits = p.limits;
   s.vessel.length = p.length;
   s.vessel.nominal_speed = p.nominal_speed;
+  s.truth.otter.reset();
+  if (p.otter) s.truth.otter = make_otter_model(*p.otter);
+}
+
+/// The Otter's section: its own keys, the 3-DOF keys refused (they do not describe it).
+void read_otter(MapReader& r, Scenario& s, ReadContext& ctx) {
+  for (const char* key : {"m11", "m22", "m33", "d11", "d22", "d33", "limits", "deviation"})
+    if (r.has(key))
+      ctx.error(r.key_node(key), r.key_path(key),
+                std::string("the otter preset is a 6-DOF model built from vessel.otter.*; '") +
+                    key + "' belongs to the 3-DOF models (its limits come from the propellers)");
+  ManeuveringTerms unused;
+  visit_params(r, unused);
+  if (!unused.diagonal())
+    ctx.error(r.yaml(), r.path(), "the otter preset takes no 3-DOF model terms (m23, d23, ...)");
+  r.accept("limits");
+  r.accept("deviation");
+  for (const char* key : {"m11", "m22", "m33", "d11", "d22", "d33"}) r.accept(key);
+  MapReader o(r.node("otter"), "vessel.otter", ctx);
+  OtterParams op = s.truth.otter->params;
+  visit_params(o, op);
+  o.finish();
+  try {
+    s.truth.otter = make_otter_model(op);
+  } catch (const std::invalid_argument& e) {
+    ctx.error(r.node("otter"), "vessel.otter", e.what());
+    return;
+  }
+  s.truth.params = otter_nominal(*s.truth.otter);
+  s.truth.limits = otter_thrusters(*s.truth.otter).bounding_box();
+  r.number("length", s.vessel.length, Range::positive(), "m", "overall length");
+  r.number("nominal_speed", s.vessel.nominal_speed, Range::positive(), "m/s",
+           "cruising speed the controllers' nominal surge damping is taken at");
 }
 
 void read_vessel(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
@@ -145,6 +178,13 @@ void read_vessel(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
     }
   }
   r.record_choice("preset", s.vessel_preset);
+  if (s.truth.otter) {
+    read_otter(r, s, ctx);
+    r.finish();
+    return;
+  }
+  if (r.has("otter"))
+    ctx.error(r.key_node("otter"), "vessel.otter", "only with vessel.preset: otter");
   VesselParams& p = s.truth.params;
   r.number("m11", p.m11, Range::positive(), "kg", "surge inertia incl. added mass");
   r.number("m22", p.m22, Range::positive(), "kg", "sway inertia incl. added mass");
@@ -422,6 +462,13 @@ void read_environment(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
     }
   }
   if (!s.disturbance_preset.empty()) d.record_choice("preset", s.disturbance_preset);
+  {
+    MapReader c(r.node("current"), "environment.current", ctx);
+    c.number("speed", s.truth.current.speed, Range::nonnegative(), "m/s", "current speed");
+    c.degrees("direction_deg", s.truth.current.direction, Range::any(),
+              "direction the current flows towards, from north, clockwise");
+    c.finish();
+  }
   // An axis with no value is ambiguous ({} is a zero signal, no key keeps the preset's axis).
   const std::pair<const char*, DisturbanceSignal*> axes[] = {
       {"u", &s.truth.disturbance.u}, {"v", &s.truth.disturbance.v}, {"r", &s.truth.disturbance.r}};
@@ -543,6 +590,12 @@ Scenario read_root(const YAML::Node& root, ReadContext& ctx) {
   read_controller(r.node("controller"), s, ctx);
   read_output(r.node("output"), s, ctx);
   detail::read_sensors(r.node("sensors"), s, ctx);
+  if (s.truth.current.speed > 0.0 && !s.truth.otter)
+    ctx.error(root["environment"]["current"], "environment.current",
+              "a current acts on the otter preset's 6-DOF model only (the 3-DOF models have "
+              "no current yet)");
+  if (s.truth.otter && s.loop.integrator != IntegratorMethod::rk4)
+    ctx.error(root["integrator"], "integrator", "the otter preset is integrated by rk4 only");
   r.accept("campaign");  // read by the campaign runner
   r.accept("field");     // read by the field battery (docs/field.md)
   r.finish();
@@ -719,6 +772,7 @@ ControllerContext controller_context(const Scenario& s) {
   ctx.control_period = s.loop.control_period;
   ctx.u_d = s.controller.u_d;
   ctx.speed = s.controller.speed;
+  if (s.truth.otter) ctx.thrusters = otter_thrusters(*s.truth.otter);
   return ctx;
 }
 

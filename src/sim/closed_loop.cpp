@@ -35,8 +35,14 @@ const std::vector<std::string>& base_columns() {
   return cols;
 }
 
+const std::vector<std::string>& otter_columns() {
+  static const std::vector<std::string> cols = {"z",      "phi", "theta", "n1_cmd",
+                                                "n2_cmd", "n1",  "n2"};
+  return cols;
+}
+
 std::vector<std::string> record_columns(const Controller& c, const RunMonitor* monitor,
-                                        const LoopConfig* cfg) {
+                                        const LoopConfig* cfg, const PlantTruth* truth) {
   std::vector<std::string> cols = base_columns();
   for (const auto& n : c.signal_names()) cols.push_back(n);
   if (monitor) cols.emplace_back(monitor->column_name());
@@ -47,6 +53,8 @@ std::vector<std::string> record_columns(const Controller& c, const RunMonitor* m
   if (std::holds_alternative<PolylinePath>(c.context().path))
     cols.insert(cols.end(), {"leg", "u_d"});
   if (cfg && cfg->geodetic) cols.insert(cols.end(), {"lat", "lon"});
+  if (truth && truth->otter)
+    for (const auto& n : otter_columns()) cols.push_back(n);
   if (cfg && cfg->record_every > 1) {  // a decimated record: each row's window envelope
     std::vector<std::string> q = enveloped_inputs();
     q.insert(q.end(), c.signal_names().begin(), c.signal_names().end());
@@ -95,6 +103,8 @@ ClosedLoop::ClosedLoop(const LoopConfig& cfg, const PlantTruth& truth, const Ves
       envelope_column_(recorder ? recorder->column_index(enveloped_inputs().front() + "_min")
                                 : Recorder::npos),
       state_(initial),
+      otter_column_(recorder && truth.otter ? recorder->column_index(otter_columns().front())
+                                            : Recorder::npos),
       n_(cfg.periods()) {
   state_.psi = wrap_to_pi(state_.psi);
   const ControllerContext& ctx = controller_.context();
@@ -102,6 +112,21 @@ ClosedLoop::ClosedLoop(const LoopConfig& cfg, const PlantTruth& truth, const Ves
       poly && ctx.route.acceptance_radius.size() == poly->waypoints().size())
     progress_.emplace(poly->waypoints(), ctx.route.acceptance_radius);
   if (progress_) result_.waypoints.resize(progress_->visits().size());  // finish() copies into it
+  if (truth.otter) {
+    // The horizontal state as given, upright at the waterline, the propellers already turning at
+    // the speed that holds the initial surge speed (D11 u = T1 + T2, docs/vessels.md).
+    thrusters_ = otter_thrusters(*truth.otter);
+    otter_ = OtterState{};
+    otter_.eta[0] = state_.x;
+    otter_.eta[1] = state_.y;
+    otter_.eta[5] = state_.psi;
+    otter_.nu[0] = state_.u;
+    otter_.nu[1] = state_.v;
+    otter_.nu[5] = state_.r;
+    allocate_twin(thrusters_, {truth.otter->D[0] * state_.u, 0.0}, otter_.n);
+    n_cmd_[0] = otter_.n[0];
+    n_cmd_[1] = otter_.n[1];
+  }
   if (envelope_column_ != Recorder::npos) {
     const std::size_t quantities = enveloped_inputs().size() + controller.signal_names().size();
     if (envelope_column_ + 2 * quantities > recorder->columns())
@@ -119,7 +144,17 @@ bool ClosedLoop::step() {
   const double t = k_ * cfg_.control_period;  // exact multiples: no drift over long runs
   const Measurement meas = sensors_.measure(k_, t, s);
   const Wrench cmd = controller_.update(meas);
-  const Wrench applied = saturate(cmd, truth_.limits);  // eq. (6)
+  Wrench applied;
+  if (truth_.otter) {
+    // Allocation to shaft speeds (yaw priority); what acts now is the thrust of the actual,
+    // lagging shaft speeds.
+    allocate_twin(thrusters_, cmd, n_cmd_);
+    double thrust[2];
+    otter_thrust(*truth_.otter, otter_.n, thrust);
+    applied = twin_wrench(thrusters_, thrust);
+  } else {
+    applied = saturate(cmd, truth_.limits);  // eq. (6)
+  }
   const GuidanceOutput& g = controller_.guidance();
   // A controller whose guidance ran away (e.g. a path-variable gain beyond forward Euler's limit
   // drives theta to 1e300) is not following any path, although the vessel is still inside the
@@ -197,6 +232,11 @@ bool ClosedLoop::step() {
     std::copy(std::begin(base), std::end(base), row);
     std::copy(signals.begin(), signals.end(), row + std::size(base));
     if (monitor_) row[std::size(base) + signals.size()] = v_mon;
+    if (otter_column_ != Recorder::npos) {
+      const double o[] = {otter_.eta[2], otter_.eta[3], otter_.eta[4], n_cmd_[0],
+                          n_cmd_[1],     otter_.n[0],   otter_.n[1]};
+      std::copy(std::begin(o), std::end(o), row + otter_column_);
+    }
     if (sensor_column_ != Recorder::npos) {
       const std::size_t n = SensorModel::column_names().size();
       sensors_.write_columns(row + sensor_column_);
@@ -237,10 +277,15 @@ bool ClosedLoop::step() {
     if (kind == 2) d_next_ = d;
     return d;
   };
+  if (truth_.otter) return step_otter(cmd, t);
   VesselState next = integrate_plant_with(truth_, cfg_.integrator, cfg_.substeps, s, applied,
                                           cfg_.control_period, disturbance);
   next.psi = wrap_to_pi(next.psi);
-  if (const char* why = out_of_bounds(next, cfg_.bounds)) {
+  return advance(next, out_of_bounds(next, cfg_.bounds));
+}
+
+bool ClosedLoop::advance(const VesselState& next, const char* why) {
+  if (why) {
     result_.status = RunStatus::diverged;
     result_.reason = why;
     result_.diverged_state = next;
@@ -250,6 +295,22 @@ bool ClosedLoop::step() {
   state_ = next;
   ++k_;
   return true;
+}
+
+bool ClosedLoop::step_otter(const Wrench&, double t) {
+  const double dt = cfg_.control_period / cfg_.substeps;
+  for (int i = 0; i < cfg_.substeps; ++i) {
+    const double ts = t + i * dt;
+    const BodyForce b[3] = {truth_.disturbance(ts), truth_.disturbance(ts + 0.5 * dt),
+                            truth_.disturbance(ts + dt)};
+    otter_ = otter_rk4_step(*truth_.otter, otter_, n_cmd_, truth_.current, dt, b);
+  }
+  otter_.eta[5] = wrap_to_pi(otter_.eta[5]);
+  VesselState next = horizontal(otter_);
+  bool finite = true;
+  for (double x : otter_.eta) finite = finite && std::isfinite(x);
+  for (double x : otter_.nu) finite = finite && std::isfinite(x);
+  return advance(next, finite ? out_of_bounds(next, cfg_.bounds) : "state is not finite");
 }
 
 RunResult ClosedLoop::finish() {

@@ -26,6 +26,19 @@ ManeuveringTerms cybership2_terms() {
   return t;
 }
 
+VesselPreset otter_preset() {
+  const OtterModel m = make_otter_model(OtterParams{});
+  return {"otter",
+          "Otter USV of Maritime Robotics, 6 DOF from first principles as PVS otter.py builds it "
+          "(Fossen 2021), 25 kg payload, two propellers with differential thrust",
+          otter_nominal(m),
+          ManeuveringTerms{},
+          otter_thrusters(m).bounding_box(),
+          m.length,
+          1.5,
+          OtterParams{}};
+}
+
 }  // namespace
 
 const std::vector<VesselPreset>& vessel_presets() {
@@ -35,17 +48,18 @@ const std::vector<VesselPreset>& vessel_presets() {
        "diagonal 3-DOF USV of the size the disturbances of eqs. (94)-(95) fit (errata); "
        "limits chosen so that saturation is active in the initial transient",
        VesselParams{200.0, 250.0, 80.0, 70.0, 100.0, 50.0}, ManeuveringTerms{},
-       ActuatorLimits{-400.0, 400.0, -200.0, 200.0}, 3.0, 1.0},
+       ActuatorLimits{-400.0, 400.0, -200.0, 200.0}, 3.0, 1.0, std::nullopt},
       {"cybership2",
        "CyberShip II (Skjetne, Smogeli & Fossen 2004): the full nonlinear model, rigid body "
        "with x_g, added mass, linear, quadratic, cubic and cross damping",
        VesselParams{23.8 + 2.0, 23.8 + 10.0, 1.76 + 1.0, 0.72253, 0.88965, 1.900},
-       cybership2_terms(), ActuatorLimits{-2.0, 2.0, -1.5, 1.5}, 1.255, 0.3},
+       cybership2_terms(), ActuatorLimits{-2.0, 2.0, -1.5, 1.5}, 1.255, 0.3, std::nullopt},
       {"cybership2-diagonal",
        "CyberShip II (Skjetne, Smogeli & Fossen 2004): rigid body plus added mass, linear "
        "damping terms only",
        VesselParams{25.8, 33.8, 2.76, 0.72, 0.89, 1.90}, ManeuveringTerms{},
-       ActuatorLimits{-2.0, 2.0, -1.5, 1.5}, 1.255, 0.3},
+       ActuatorLimits{-2.0, 2.0, -1.5, 1.5}, 1.255, 0.3, std::nullopt},
+      otter_preset(),
   };
   return presets;
 }

@@ -57,7 +57,8 @@ void expect_no_allocation_in_loop(const Scenario& s, const char* type) {
   std::unique_ptr<RunMonitor> monitor;
   if (auto* a = dynamic_cast<AftcController*>(controller.get()))
     monitor = std::make_unique<AftcLyapunovMonitor>(*a);
-  Recorder rec(record_columns(*controller, monitor.get(), &s.loop), record_capacity(s.loop));
+  Recorder rec(record_columns(*controller, monitor.get(), &s.loop, &s.truth),
+               record_capacity(s.loop));
   ClosedLoop loop(s.loop, s.truth, s.initial, *controller, &rec, monitor.get());
   const long before = g_allocations.load();
   long periods = 0;

@@ -4,6 +4,7 @@
 // update() then sees only measurements: the disturbance and the model deviation are not
 // reachable from here. With the sensor model off (the default) a measurement is the true state,
 // so what a controller computes from it, e.g. the sideslip atan2(v, u), is the true value.
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "coxswain/guidance/speed_profile.hpp"
 #include "coxswain/path/path.hpp"
 #include "coxswain/path/route.hpp"
+#include "coxswain/vessel/thrusters.hpp"
 #include "coxswain/vessel/vessel_model.hpp"
 
 namespace coxswain {
@@ -29,6 +31,14 @@ struct ControllerContext {
                                  // (guidance/speed_profile.hpp); u_d constant elsewhere
   double vessel_length = 0.0;    // length overall (m), for gains derived from the vessel; 0 =
                                  // unknown (then 4 sqrt(m33 / m11), docs/equations.md)
+  /// Twin propellers (the Otter): the achievable set replaces the box of `limits`, which is
+  /// then the box around it (docs/vessels.md, "Actuators").
+  std::optional<TwinThrusters> thrusters;
+  /// The command brought into what the actuators can produce: eq. (6)'s clamp to the box, or
+  /// the twin propellers' achievable set with the yaw moment kept first.
+  Wrench achievable(const Wrench& cmd) const {
+    return thrusters ? twin_achievable(*thrusters, cmd) : saturate(cmd, limits);
+  }
 };
 
 /// Guidance quantities every controller reports, so that metrics compare like with like.

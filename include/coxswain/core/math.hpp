@@ -21,6 +21,24 @@ inline double unwrap_near(double a, double reference) {
   return reference + wrap_to_pi(a - reference);
 }
 
+/// cos and sin of (a + delta) from c = cos a, s = sin a. For |delta| < 0.02 rad (a yaw rate below
+/// 4 rad/s over half a 0.01 s step) by angle addition with the Taylor series of cos delta and
+/// sin delta, whose first omitted terms (delta^8/8!, delta^9/9!) lie below 1e-18: equal to the
+/// library's result to rounding, at a fraction of its cost. Otherwise the library's.
+inline void cos_sin_shifted(double c, double s, double delta, double angle, double& c_out,
+                            double& s_out) {
+  if (std::abs(delta) < 0.02) {
+    const double d2 = delta * delta;
+    const double cd = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
+    const double sd = delta * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+    c_out = c * cd - s * sd;
+    s_out = s * cd + c * sd;
+  } else {
+    c_out = std::cos(angle);
+    s_out = std::sin(angle);
+  }
+}
+
 /// sign(x) with sign(0) = 0, as used in eqs. (28)-(29), (53).
 inline double sign(double x) {
   return static_cast<double>((x > 0.0) - (x < 0.0));

@@ -92,7 +92,10 @@ const std::vector<std::string>& base_columns();
 /// (record_envelope.hpp), and the row capacity for a run. The loop records what the recorder
 /// has columns for.
 std::vector<std::string> record_columns(const Controller& c, const RunMonitor* monitor,
-                                        const LoopConfig* cfg = nullptr);
+                                        const LoopConfig* cfg = nullptr,
+                                        const PlantTruth* truth = nullptr);
+/// Columns of a 6-DOF Otter (heave, roll, pitch, propeller commands and speeds).
+const std::vector<std::string>& otter_columns();
 std::size_t record_capacity(const LoopConfig& cfg);
 
 /// The closed loop as a stepper, for callers that drive it period by period (benchmarks, a
@@ -129,6 +132,14 @@ class ClosedLoop {
   MonitorSummary mon_;
   DisturbancePhasors phasors_;  // the disturbance on the integration grid, without trig calls
   BodyForce d_next_;            // its value at the next period's start
+  // The 6-DOF Otter (truth.otter): its full state and the allocation's shaft-speed commands.
+  OtterState otter_;
+  TwinThrusters thrusters_;
+  double n_cmd_[2] = {0.0, 0.0};
+  std::size_t otter_column_;
+  bool step_otter(const Wrench& cmd, double t);
+  /// Takes `next` as the state, or ends the run as diverged for the reason `why` (non-null).
+  bool advance(const VesselState& next, const char* why);
   long k_ = 0, n_ = 0;
   bool done_ = false;
 };

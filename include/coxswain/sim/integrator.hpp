@@ -2,10 +2,13 @@
 // Fixed-step integration of the plant with the applied input held over the step (zero-order hold,
 // as a digital controller drives its actuators).
 #include <cmath>
+#include <optional>
 
+#include "coxswain/core/math.hpp"
 #include "coxswain/core/types.hpp"
 #include "coxswain/environment/disturbance.hpp"
 #include "coxswain/vessel/maneuvering_model.hpp"
+#include "coxswain/vessel/otter.hpp"
 #include "coxswain/vessel/vessel_presets.hpp"
 
 namespace coxswain {
@@ -19,6 +22,10 @@ struct PlantTruth {
   ModelDeviation deviation;  // f_bar = (1 + k) f, Remark 1
   ActuatorLimits limits;     // true actuator limits, eq. (6)
   Disturbance disturbance;   // b(t), eqs. (94)-(95)
+  /// The 6-DOF Otter instead of the 3-DOF model (docs/vessels.md): then `params` is the
+  /// horizontal nominal model, `limits` the box around the propellers' achievable set.
+  std::optional<OtterModel> otter;
+  CurrentVelocity current;  // constant irrotational current (Otter)
 };
 
 inline VesselState axpy(const VesselState& s, double a, const VesselState& d) {
@@ -46,24 +53,6 @@ inline VesselState rk4_step(F&& f, double t, const VesselState& s, double dt) {
   const VesselState k3 = f(t + 0.5 * dt, axpy(s, 0.5 * dt, k2));
   const VesselState k4 = f(t + dt, axpy(s, dt, k3));
   return rk4_combine(s, k1, k2, k3, k4, dt);
-}
-
-/// cos and sin of (a + delta) from c = cos a, s = sin a. For |delta| < 0.02 rad (a yaw rate below
-/// 4 rad/s over half a 0.01 s step) by angle addition with the Taylor series of cos delta and
-/// sin delta, whose first omitted terms (delta^8/8!, delta^9/9!) lie below 1e-18: equal to the
-/// library's result to rounding, at a fraction of its cost. Otherwise the library's.
-inline void cos_sin_shifted(double c, double s, double delta, double angle, double& c_out,
-                            double& s_out) {
-  if (std::abs(delta) < 0.02) {
-    const double d2 = delta * delta;
-    const double cd = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
-    const double sd = delta * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
-    c_out = c * cd - s * sd;
-    s_out = s * cd + c * sd;
-  } else {
-    c_out = std::cos(angle);
-    s_out = std::sin(angle);
-  }
 }
 
 /// Advances the plant over h in `substeps` equal steps holding the applied input `tau`. The

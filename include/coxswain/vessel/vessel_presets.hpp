@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "coxswain/vessel/maneuvering_model.hpp"
+#include "coxswain/vessel/otter.hpp"
 
 namespace coxswain {
 
@@ -17,6 +18,9 @@ struct VesselPreset {
   ActuatorLimits limits;
   double length = 0.0;         // m, overall length
   double nominal_speed = 0.0;  // m/s, the cruising speed the nominal model is built for
+  /// A 6-DOF Otter (params, limits: its horizontal nominal model and the box around its
+  /// propellers' achievable set).
+  std::optional<OtterParams> otter;
 };
 
 /// Shipped presets (docs/vessels.md gives sources and reasons).
