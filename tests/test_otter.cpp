@@ -3,8 +3,9 @@
 //
 // PVS reference values: PVS vehicles/otter.py at commit c717e073 (2025-05-13), its own
 // dynamics() and attitudeEuler() stepped at h = 0.001 s from rest for 60 s (straight) and 120 s
-// (turn); the command is in docs/vessels.md. The values are equilibria, which a consistent
-// integrator reaches whatever its order, so ours must agree to the equilibrium's rounding.
+// (turn) by tools/pvs-otter-reference.py (docs/vessels.md). The values are equilibria, which a
+// consistent integrator reaches whatever its order, so ours must agree to the equilibrium's
+// rounding.
 #include <gtest/gtest.h>
 
 #include <cmath>
