@@ -65,8 +65,11 @@ std::vector<std::string> path_names(const FieldSpec& s) {
 
 TEST(FieldGrid, ShippedBatteryListsEveryVesselPresetAndTheIssuesAxes) {
   const FieldSpec& s = shipped();
+  // Every preset of the diagonal model, whose steady turns steady_turn() solves (the general
+  // 3-DOF and the 6-DOF presets wait for a steady state of their own, docs/field.md).
   std::set<std::string> presets, listed;
-  for (const auto& p : vessel_presets()) presets.emplace(p.name);
+  for (const auto& p : vessel_presets())
+    if (p.terms.diagonal() && !p.otter) presets.emplace(p.name);
   for (const auto& v : s.vessels) listed.insert(v.preset);
   EXPECT_EQ(listed, presets) << "a vessel preset is missing from scenarios/field/battery.yaml";
   EXPECT_EQ(s.offsets, (std::vector<double>{0, 10, 50, 200}));
@@ -222,13 +225,13 @@ TEST(FieldCases, DurationIsDistanceOverSpeedPlusMarginOverTheUnjudgedShare) {
 TEST(FieldCases, DisturbancesAreScaledToTheVesselsLimits) {
   const FieldSpec& s = shipped();
   const std::size_t cs2 = 1, weak = 1, bias = 3;
-  ASSERT_EQ(s.vessels[cs2].preset, "cybership2");
+  ASSERT_EQ(s.vessels[cs2].preset, "cybership2-diagonal");
   ASSERT_EQ(s.disturbances[weak].preset, "paper-weak");
   ASSERT_EQ(s.disturbances[bias].name, "bias");
   const auto load = [&](std::size_t dist) {
     return field_case_scenario(s, field_case(s, find_case(s, cs2, 0, 0, dist)));
   };
-  // cybership2: +-2 N, +-1.5 N m against the reference 400 N, 200 N m: forces x 0.005, the
+  // cybership2-diagonal: +-2 N, +-1.5 N m against the reference 400 N, 200 N m: forces x 0.005, the
   // moment x 0.0075. Eq. (94): b_u = 2 sin(0.1 t) + cos(0.05 t), b_r = 2 sin(0.1 t) + ...
   const Scenario w = load(weak);
   ASSERT_EQ(w.truth.disturbance.u.count, 2u);
@@ -304,8 +307,8 @@ TEST(SteadyState, DemandAddsTheDisturbanceAndShortfallsUseThe80PercentBounds) {
 
 TEST(FieldCases, FeasibilityOfCyberShipOnACornerMatchesHandValues) {
   const FieldSpec& s = shipped();
-  // cybership2 on the 60-degree corner (fillet radius 20 m): |sin beta| = m11 kappa u / d22 =
-  // 25.8 * 0.05 * u / 0.89: at 0.2 m/s (1x) 0.2899 (beta 0.2941 rad, feasible), at 0.3 m/s
+  // cybership2-diagonal on the 60-degree corner (fillet radius 20 m): |sin beta| = m11 kappa u /
+  // d22 = 25.8 * 0.05 * u / 0.89: at 0.2 m/s (1x) 0.2899 (beta 0.2941 rad, feasible), at 0.3 m/s
   // (1.5x) 0.4348 (beta 0.4499 rad > 0.35: infeasible). No disturbance.
   const std::size_t corner = index_of(path_names(s), "corner-60");
   const FieldCase ok = field_case(s, find_case(s, 1, corner, 0, 0, 1));
@@ -394,7 +397,7 @@ TEST(FieldBadInput, LocatedMessageExit2AndNothingWritten) {
       {"offsets: [0, 10, 50, 200]", "offsets: []", "field.offsets", "non-empty list"},
       {"headings_deg: [0, 45, 90, 135, 180, 225, 270, 315]", "headings_deg:", "field.headings_deg",
        "non-empty list"},
-      {"{preset: cybership2, speed: 0.2}", "{preset: cybership, speed: 0.2}",
+      {"{preset: cybership2-diagonal, speed: 0.2}", "{preset: cybership, speed: 0.2}",
        "field.vessels.1.preset", "did you mean 'cybership2'"},
       {"path: {type: circle, radius: 50}", "path: {type: cirkle, radius: 50}",
        "field.paths.2.path.type", "did you mean 'circle'"},

@@ -362,8 +362,11 @@ TEST(ManeuveringModel, CyberShip2PresetHoldsThePublishedCoefficients) {
   const VesselPreset d = preset("cybership2-diagonal");
   EXPECT_TRUE(d.terms.diagonal());
   EXPECT_EQ(d.params.d22, 0.89);
+  EXPECT_EQ(preset("paper-usv").length, 0.0);  // not published
   for (const VesselPreset& v : vessel_presets()) {
-    EXPECT_GT(v.length, 0.0) << v.name;
+    if (v.name != "paper-usv") {
+      EXPECT_GT(v.length, 0.0) << v.name;
+    }
     EXPECT_GT(v.nominal_speed, 0.0) << v.name;
     EXPECT_GT(v.params.m22 * v.params.m33 - v.terms.m23 * v.terms.m23, 0.0) << v.name;
   }
@@ -390,4 +393,14 @@ TEST(ManeuveringModel, ControllersGetTheDiagonalModelAtTheNominalSpeed) {
   Scenario faster = default_scenario({"vessel.preset=cybership2", "vessel.nominal_speed=0.5"});
   EXPECT_NEAR(controller_context(faster).nominal.d11, 0.72253 + 1.32742 * 0.5 + 5.86643 * 0.25,
               1e-15);
+}
+
+TEST(ManeuveringModel, ControllersAreToldThePublishedLength) {
+  // A published length reaches the controller; paper-usv has none, so the robust gains keep
+  // L = 4 sqrt(m33 / m11) (docs/equations.md), and a scenario's own length wins.
+  EXPECT_EQ(controller_context(default_scenario({"vessel.preset=cybership2"})).vessel_length,
+            1.255);
+  EXPECT_EQ(controller_context(default_scenario({"vessel.preset=otter"})).vessel_length, 2.0);
+  EXPECT_EQ(controller_context(load_scenario("paper/straight-weak")).vessel_length, 0.0);
+  EXPECT_EQ(controller_context(default_scenario({"vessel.length=4.5"})).vessel_length, 4.5);
 }

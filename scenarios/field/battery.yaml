@@ -26,10 +26,12 @@ output:
   lyapunov: false         # not judged; `--case N` runs faster without it
 
 field:
-  # One line per vessel preset: its name and the speed it is nominally commanded at (m/s).
+  # One line per vessel preset of the diagonal model of eqs. (3)-(5), which the feasibility check
+  # (vessel/steady_state.hpp) solves: its name and the speed it is nominally commanded at (m/s).
+  # Not yet here: cybership2 (nonlinear damping) and otter (6 DOF), docs/field.md.
   vessels:
-    - {preset: paper-usv, speed: 1.0}    # the paper's u_d
-    - {preset: cybership2, speed: 0.2}   # (choice) a model-basin speed of the 1.255 m model ship
+    - {preset: paper-usv, speed: 1.0}             # the paper's u_d
+    - {preset: cybership2-diagonal, speed: 0.2}   # (choice) a model-basin speed of the 1.255 m model ship
   # Each path: a scenario path section (or a corner mission, generated), the distance sailed
   # along it (m), besides the way from the start to the path, before the judged tail, and the
   # path variable of the point the starts are placed from (start_theta, default 0).

@@ -153,7 +153,8 @@ void read_otter(MapReader& r, Scenario& s, ReadContext& ctx) {
   }
   s.truth.params = otter_nominal(*s.truth.otter);
   s.truth.limits = otter_thrusters(*s.truth.otter).bounding_box();
-  r.number("length", s.vessel.length, Range::positive(), "m", "overall length");
+  r.number("length", s.vessel.length, Range::nonnegative(), "m",
+           "overall length, told to the controller (0: not known)");
   r.number("nominal_speed", s.vessel.nominal_speed, Range::positive(), "m/s",
            "cruising speed the controllers' nominal surge damping is taken at");
 }
@@ -199,7 +200,8 @@ void read_vessel(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
     ctx.error(r.node("m23"), r.key_path("m23"),
               "the mass matrix is not positive definite: m23^2 = " + std::to_string(t.m23 * t.m23) +
                   " must be < m22 m33 = " + std::to_string(p.m22 * p.m33));
-  r.number("length", s.vessel.length, Range::positive(), "m", "overall length");
+  r.number("length", s.vessel.length, Range::nonnegative(), "m",
+           "overall length, told to the controller (0: not known)");
   r.number("nominal_speed", s.vessel.nominal_speed, Range::positive(), "m/s",
            "cruising speed the controllers' nominal surge damping is taken at");
   {
@@ -768,7 +770,8 @@ ControllerContext controller_context(const Scenario& s) {
   // The nominal model: diagonal, linear, of the vessel's own M and D at its nominal speed
   // (nominal_diagonal()); the deviation and the coupled and nonlinear terms stay on the truth side.
   ctx.nominal = nominal_diagonal(s.truth.params, s.truth.terms, s.vessel.nominal_speed);
-  ctx.limits = s.truth.limits;  // the vessel's own actuator limits
+  ctx.limits = s.truth.limits;          // the vessel's own actuator limits
+  ctx.vessel_length = s.vessel.length;  // 0 when the preset has none (paper-usv)
   ctx.control_period = s.loop.control_period;
   ctx.u_d = s.controller.u_d;
   ctx.speed = s.controller.speed;

@@ -48,7 +48,7 @@ const std::vector<VesselPreset>& vessel_presets() {
        "diagonal 3-DOF USV of the size the disturbances of eqs. (94)-(95) fit (errata); "
        "limits chosen so that saturation is active in the initial transient",
        VesselParams{200.0, 250.0, 80.0, 70.0, 100.0, 50.0}, ManeuveringTerms{},
-       ActuatorLimits{-400.0, 400.0, -200.0, 200.0}, 3.0, 1.0, std::nullopt},
+       ActuatorLimits{-400.0, 400.0, -200.0, 200.0}, 0.0, 1.0, std::nullopt},
       {"cybership2",
        "CyberShip II (Skjetne, Smogeli & Fossen 2004): the full nonlinear model, rigid body "
        "with x_g, added mass, linear, quadratic, cubic and cross damping",

@@ -49,7 +49,8 @@ struct ScenarioKey {
 
 /// What describes the craft beyond its model (a preset's, or the scenario's own).
 struct VesselInfo {
-  double length = 3.0;         // m
+  double length = 0.0;  // m, overall length; 0 = not published (gains derived from the vessel
+                        // then use 4 sqrt(m33 / m11), docs/equations.md)
   double nominal_speed = 1.0;  // m/s: the controllers' nominal surge damping is taken here
 };
 

@@ -16,7 +16,7 @@ struct VesselPreset {
   VesselParams params;     // diagonal inertia and linear damping (eq. 4)
   ManeuveringTerms terms;  // the general model's further terms (zero: diagonal vessel)
   ActuatorLimits limits;
-  double length = 0.0;         // m, overall length
+  double length = 0.0;         // m, overall length; 0 = not published
   double nominal_speed = 0.0;  // m/s, the cruising speed the nominal model is built for
   /// A 6-DOF Otter (params, limits: its horizontal nominal model and the box around its
   /// propellers' achievable set).
