@@ -35,6 +35,17 @@ VesselPreset preset(const char* name) {
   return *p;
 }
 
+/// The state a preset's 3-DOF plant reaches from rest under a constant input, RK4, h = 0.01 s.
+VesselState settle(const VesselPreset& v, const Wrench& tau, int steps) {
+  PlantTruth truth;
+  truth.params = v.params;
+  truth.terms = v.terms;
+  VesselState s{};
+  for (int k = 0; k < steps; ++k)
+    s = integrate_plant(truth, IntegratorMethod::rk4, 1, 0.01 * k, s, tau, 0.01);
+  return s;
+}
+
 bool same_bits(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
 }
@@ -273,12 +284,7 @@ TEST(ManeuveringModel, CyberShip2SteadySurgeIsTheRootOfItsDampingCubic) {
   for (int i = 0; i < 200; ++i) (residual(0.5 * (lo + hi)) > 0 ? hi : lo) = 0.5 * (lo + hi);
   const double u_ss = 0.5 * (lo + hi);
   EXPECT_NEAR(u_ss, 0.5787485, 1e-7);
-  PlantTruth truth;
-  truth.params = cs2.params;
-  truth.terms = cs2.terms;
-  VesselState s{};
-  for (int k = 0; k < 20000; ++k)
-    s = integrate_plant(truth, IntegratorMethod::rk4, 1, 0.01 * k, s, {2.0, 0.0}, 0.01);
+  const VesselState s = settle(cs2, {2.0, 0.0}, 20000);
   EXPECT_NEAR(s.u, u_ss, 1e-9);
   EXPECT_EQ(s.v, 0.0);
   EXPECT_EQ(s.r, 0.0);
@@ -288,12 +294,7 @@ TEST(ManeuveringModel, SteadyTurnSatisfiesTheMatrixFormEquilibrium) {
   // Constant tau = (1.5 N, 0.2 N m): the coupled model settles in a steady turn with sway
   // (v != 0 through m23, d23, d32); there C(nu) nu + D(nu) nu = tau by the matrix form.
   const VesselPreset cs2 = preset("cybership2");
-  PlantTruth truth;
-  truth.params = cs2.params;
-  truth.terms = cs2.terms;
-  VesselState s{};
-  for (int k = 0; k < 30000; ++k)
-    s = integrate_plant(truth, IntegratorMethod::rk4, 1, 0.01 * k, s, {1.5, 0.2}, 0.01);
+  const VesselState s = settle(cs2, {1.5, 0.2}, 30000);
   const MatrixForm f = matrix_form(cs2.params, cs2.terms, s);
   const Vec3 nu{s.u, s.v, s.r}, Cnu = mul(f.C, nu), Dnu = mul(f.D, nu);
   EXPECT_NEAR(Cnu[0] + Dnu[0], 1.5, 1e-9);
@@ -314,9 +315,7 @@ TEST(ManeuveringModel, Rk4IsFourthOrderOnTheCoupledModel) {
   truth.params = cs2.params;
   truth.terms = cs2.terms;
   const Wrench tau{1.0, 0.3};
-  VesselState steady{};
-  for (int k = 0; k < 30000; ++k)
-    steady = integrate_plant(truth, IntegratorMethod::rk4, 1, 0.01 * k, steady, tau, 0.01);
+  const VesselState steady = settle(cs2, tau, 30000);
   const double sv = steady.v > 0 ? 1.0 : -1.0;
   auto run = [&](int n, bool check_signs) {
     VesselState s{0, 0, 0, 0.5 * steady.u, 2.0 * steady.v, 0.5 * steady.r};
