@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <random>
+#include <set>
 
 #include "coxswain/scenario/scenario.hpp"
 #include "coxswain/sim/closed_loop.hpp"
@@ -255,4 +256,20 @@ TEST(OtterClosedLoop, LosPidFollowsALineSeeingOnlyTheHorizontalPlane) {
     EXPECT_LE(data[k * rec.columns() + n1c], s.truth.otter->n_max);
     EXPECT_GE(data[k * rec.columns() + n1c], s.truth.otter->n_min);
   }
+}
+
+TEST(OtterClosedLoop, RecordColumnsAreUniqueWithEverySectionOn) {
+  // A route, sensors and a decimated record with their envelope: each column named once (the
+  // pitch is theta_pitch, theta the path variable), the envelope last.
+  Scenario s = default_scenario(
+      {"vessel.preset=otter", "controller.type=los-pid", "sensors.preset=gnss-compass",
+       "path={type: waypoints, points: [[0, 0], [50, 0], [50, 50]]}", "output.record_every=10"});
+  auto c = make_controller(s);
+  const auto cols = record_columns(*c, nullptr, &s.loop, &s.truth);
+  const std::set<std::string> unique(cols.begin(), cols.end());
+  EXPECT_EQ(unique.size(), cols.size());
+  EXPECT_EQ(unique.count("theta_pitch"), 1u);
+  EXPECT_EQ(unique.count("leg"), 1u);
+  EXPECT_EQ(unique.count("x_meas"), 1u);
+  EXPECT_EQ(cols.back(), c->signal_names().back() + "_max");
 }

@@ -36,7 +36,7 @@ const std::vector<std::string>& base_columns() {
 }
 
 const std::vector<std::string>& otter_columns() {
-  static const std::vector<std::string> cols = {"z",      "phi", "theta", "n1_cmd",
+  static const std::vector<std::string> cols = {"z",      "phi", "theta_pitch", "n1_cmd",
                                                 "n2_cmd", "n1",  "n2"};
   return cols;
 }
