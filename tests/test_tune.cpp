@@ -11,6 +11,7 @@
 #include "cli_helpers.hpp"
 #include "coxswain/experiment/run.hpp"
 #include "coxswain/experiment/tune.hpp"
+#include "coxswain/scenario/scenario.hpp"
 
 using namespace coxswain;
 using namespace coxswain::test;
@@ -340,4 +341,29 @@ TEST(Tune, TheShippedExamplesAreValidSpecs) {
     }
   }
   EXPECT_GE(specs, 5u);
+}
+
+// The AFTC examples on CyberShip II and the Otter start from the gains the robust profile derives
+// for the vessel (resolve_aftc_params: what a user gets with `auto`), written out in the SPEC
+// because the tuner needs numbers: they must stay equal when a preset or a rule changes.
+TEST(Tune, TheVesselExamplesStartFromTheDerivedGains) {
+  const fs::path dir = fs::path(COXSWAIN_SOURCE_DIR) / "examples" / "tune";
+  for (const char* name : {"cybership2-circle.tune.yaml", "otter-waypoints-aftc.tune.yaml"}) {
+    const TuneSpec spec = read_tune_spec((dir / name).string());
+    const Scenario s = load_scenario_file((dir / spec.scenarios.at(0).scenario).string());
+    ASSERT_EQ(s.controller.aftc.profile, "robust") << name;
+    const AftcParams p = resolve_aftc_params(s.controller.aftc, controller_context(s));
+    const std::vector<std::pair<std::string, double>> derived = {
+        {"controller.aftc.Delta", p.Delta},
+        {"controller.aftc.k_psi", p.k_psi},
+        {"controller.aftc.k_r", p.k_r},
+        {"controller.aftc.k_u", p.k_u},
+        {"controller.aftc.d_bar_u", p.fcdo.d_bar[0]},
+        {"controller.aftc.d_bar_r", p.fcdo.d_bar[2]}};
+    ASSERT_EQ(spec.parameters.size(), derived.size()) << name;
+    for (std::size_t i = 0; i < derived.size(); ++i) {
+      EXPECT_EQ(spec.parameters[i].key, derived[i].first) << name;
+      EXPECT_EQ(spec.parameters[i].start, derived[i].second) << name << " " << derived[i].first;
+    }
+  }
 }

@@ -1,7 +1,8 @@
-# CyberShip II (Skjetne, Smogeli & Fossen 2004; preset cybership2) following a circle of 10 m radius
-# at 0.4 m/s under AFTC, with a slowly varying body-frame disturbance. The scenario of the tuning
-# example cybership2-circle.tune.yaml (docs/tune.md). Gains: the paper's, as the tuner's start.
-# A current is not modelled by the plant yet: the disturbance below stands in for one.
+# CyberShip II (Skjetne, Smogeli & Fossen 2004; preset cybership2, the full 3-DOF model) following
+# a circle of 10 m radius at 0.4 m/s under AFTC (robust profile, gains derived from the vessel),
+# with a slowly varying body-frame disturbance. The scenario of the tuning example
+# cybership2-circle.tune.yaml (docs/tune.md). The 3-DOF plant has no current yet: the
+# disturbance below stands in for one.
 name: cybership2-circle
 duration: 120
 control_period: 0.01
