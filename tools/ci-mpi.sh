@@ -2,7 +2,8 @@
 # CI for campaigns across processes: builds with -DCOXSWAIN_WITH_MPI=ON (installing OpenMPI from
 # Debian if missing), runs one small campaign threaded and under mpirun with 2 and 3 ranks, and a
 # resume under mpirun of a campaign cut short; every runs.csv and campaign.json must be identical
-# to the threaded one, byte for byte. About a minute on 2 cores (most of it the build).
+# to the threaded one, byte for byte. The same for a small tuning run (`coxswain tune`: evals.csv,
+# tune.md, tuned.yaml). About a minute on 2 cores (most of it the build).
 #   tools/ci-mpi.sh            build in build-mpi/ (BUILD_DIR=... to change)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -63,4 +64,43 @@ cp "$WORK/threaded/campaign.lock.json" "$WORK/resume/"
 } >"$WORK/resume/runs.csv"
 "${MPIRUN[@]}" -n 2 "$COX" "${ARGS[@]}" --threads 1 --resume --out "$WORK/resume" >/dev/null
 same "$WORK/resume"
+
+# Tuning over ranks (docs/tune.md): every rank runs the same optimizer and the candidates' runs
+# are spread as a campaign's; 11 candidates x 3 draws of a 20 s straight line, 2 held out.
+cat >"$WORK/t.tune.yaml" <<'YAML'
+name: mpi-tune
+seed: 5
+budget: 12
+scenarios:
+  - scenario: paper/straight-weak
+    set: {duration: 20}
+    draws: 3
+    held_out: 2
+    vary:
+      initial_state.y: {uniform: [2, 8]}
+parameters:
+  - {key: controller.aftc.k_psi, min: 1, max: 50, scale: log}
+  - {key: controller.aftc.Delta, min: 2, max: 40, scale: log}
+objective:
+  terms: {iea_ye: 1}
+YAML
+TUNE=(tune "$WORK/t.tune.yaml" --quiet --no-figures)
+same_tune() {  # same_tune DIR: the outputs of DIR equal the threaded tuning run's
+  for f in evals.csv tune.md tuned.yaml; do diff "$WORK/tune-threaded/$f" "$1/$f"; done
+  echo "ci-mpi: $1: identical to the threaded tuning run"
+}
+"$COX" "${TUNE[@]}" --threads 2 --out "$WORK/tune-threaded" >/dev/null
+"${MPIRUN[@]}" -n 2 "$COX" "${TUNE[@]}" --threads 1 --out "$WORK/tune-mpi2" >/dev/null
+same_tune "$WORK/tune-mpi2"
+"${MPIRUN[@]}" -n 3 "$COX" "${TUNE[@]}" --threads 1 --out "$WORK/tune-mpi3" >/dev/null
+same_tune "$WORK/tune-mpi3"
+# Resume under mpirun: the header, 4 candidates and half a line kept.
+mkdir -p "$WORK/tune-resume"
+cp "$WORK/tune-threaded/tune.spec.yaml" "$WORK/tune-resume/"
+{
+  sed -n '1,5p' "$WORK/tune-threaded/evals.csv"
+  sed -n '6p' "$WORK/tune-threaded/evals.csv" | head -c 30
+} >"$WORK/tune-resume/evals.csv"
+"${MPIRUN[@]}" -n 2 "$COX" "${TUNE[@]}" --threads 1 --resume --out "$WORK/tune-resume" >/dev/null
+same_tune "$WORK/tune-resume"
 echo "ci-mpi: ok"
