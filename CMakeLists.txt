@@ -81,7 +81,8 @@ set_target_properties(coxswain PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NA
 # multiply-add (docs/campaigns.md).
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(src/core/random.cpp src/experiment/campaign/random.cpp
-                              src/sensor/sensor_channel.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+                              src/sensor/sensor_channel.cpp src/environment/current.cpp
+                              PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 endif()
 
 # MPI transport for campaigns: a separate library, so that libcoxswain itself never needs MPI.

@@ -445,6 +445,43 @@ void read_signal(const YAML::Node& n, const std::string& path, DisturbanceSignal
   r.finish();
 }
 
+/// environment.current: the mean current and, under `variation`, its Gauss-Markov variation
+/// (environment/current.hpp); bounds default to the mean +- 3 sigma (speed >= 0).
+void read_current(const YAML::Node& n, CurrentSpec& cur, ReadContext& ctx) {
+  MapReader c(n, "environment.current", ctx);
+  c.number("speed", cur.mean.speed, Range::nonnegative(), "m/s", "current speed (the mean)");
+  c.degrees("direction_deg", cur.mean.direction, Range::any(),
+            "direction the current flows towards, from north, clockwise (the mean)");
+  if (c.has("variation") && !c.refuse_empty("variation", "a map {time_constant, speed_std, ...}")) {
+    MapReader v(c.node("variation"), "environment.current.variation", ctx);
+    CurrentVariation& g = cur.variation;
+    v.number("time_constant", g.time_constant, Range::positive(), "s",
+             "correlation time T = 1/mu of the Gauss-Markov processes");
+    v.number("speed_std", g.speed_std, Range::nonnegative(), "m/s",
+             "stationary standard deviation of the speed");
+    v.degrees("direction_std_deg", g.direction_std, Range::nonnegative(),
+              "stationary standard deviation of the direction");
+    g.speed_min = std::max(0.0, cur.mean.speed - 3.0 * g.speed_std);
+    g.speed_max = cur.mean.speed + 3.0 * g.speed_std;
+    g.direction_bound = 3.0 * g.direction_std;
+    v.number("speed_min", g.speed_min, Range::nonnegative(), "m/s", "lower bound of the speed");
+    v.number("speed_max", g.speed_max, Range::nonnegative(), "m/s", "upper bound of the speed");
+    v.degrees("direction_bound_deg", g.direction_bound, Range::nonnegative(),
+              "largest deviation of the direction from its mean");
+    v.unsigned64("seed", g.seed, "seed of the speed and direction noise");
+    if (!(g.speed_min <= cur.mean.speed && cur.mean.speed <= g.speed_max))
+      ctx.error(v.key_node(v.has("speed_min") ? "speed_min" : "speed_max"),
+                "environment.current.variation." +
+                    std::string(v.has("speed_min") ? "speed_min" : "speed_max"),
+                "the mean speed " + std::to_string(cur.mean.speed) +
+                    " m/s must lie in [speed_min, "
+                    "speed_max] = [" +
+                    std::to_string(g.speed_min) + ", " + std::to_string(g.speed_max) + "]");
+    v.finish();
+  }
+  c.finish();
+}
+
 void read_environment(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
   MapReader r(n, "environment", ctx);
   MapReader d(r.node("disturbance"), "environment.disturbance", ctx);
@@ -464,13 +501,7 @@ void read_environment(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
     }
   }
   if (!s.disturbance_preset.empty()) d.record_choice("preset", s.disturbance_preset);
-  {
-    MapReader c(r.node("current"), "environment.current", ctx);
-    c.number("speed", s.truth.current.speed, Range::nonnegative(), "m/s", "current speed");
-    c.degrees("direction_deg", s.truth.current.direction, Range::any(),
-              "direction the current flows towards, from north, clockwise");
-    c.finish();
-  }
+  read_current(r.node("current"), s.truth.current, ctx);
   // An axis with no value is ambiguous ({} is a zero signal, no key keeps the preset's axis).
   const std::pair<const char*, DisturbanceSignal*> axes[] = {
       {"u", &s.truth.disturbance.u}, {"v", &s.truth.disturbance.v}, {"r", &s.truth.disturbance.r}};
@@ -592,10 +623,6 @@ Scenario read_root(const YAML::Node& root, ReadContext& ctx) {
   read_controller(r.node("controller"), s, ctx);
   read_output(r.node("output"), s, ctx);
   detail::read_sensors(r.node("sensors"), s, ctx);
-  if (s.truth.current.speed > 0.0 && !s.truth.otter)
-    ctx.error(root["environment"]["current"], "environment.current",
-              "a current acts on the otter preset's 6-DOF model only (the 3-DOF models have "
-              "no current yet)");
   if (s.truth.otter && s.loop.integrator != IntegratorMethod::rk4)
     ctx.error(root["integrator"], "integrator", "the otter preset is integrated by rk4 only");
   r.accept("campaign");  // read by the campaign runner

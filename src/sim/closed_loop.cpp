@@ -35,6 +35,11 @@ const std::vector<std::string>& base_columns() {
   return cols;
 }
 
+const std::vector<std::string>& current_columns() {
+  static const std::vector<std::string> cols = {"current_speed", "current_direction"};
+  return cols;
+}
+
 const std::vector<std::string>& otter_columns() {
   static const std::vector<std::string> cols = {"z",      "phi", "theta_pitch", "n1_cmd",
                                                 "n2_cmd", "n1",  "n2"};
@@ -55,6 +60,8 @@ std::vector<std::string> record_columns(const Controller& c, const RunMonitor* m
   if (cfg && cfg->geodetic) cols.insert(cols.end(), {"lat", "lon"});
   if (truth && truth->otter)
     for (const auto& n : otter_columns()) cols.push_back(n);
+  if (truth && truth->current.active())
+    for (const auto& n : current_columns()) cols.push_back(n);
   if (cfg && cfg->record_every > 1) {  // a decimated record: each row's window envelope
     std::vector<std::string> q = enveloped_inputs();
     q.insert(q.end(), c.signal_names().begin(), c.signal_names().end());
@@ -105,6 +112,10 @@ ClosedLoop::ClosedLoop(const LoopConfig& cfg, const PlantTruth& truth, const Ves
       state_(initial),
       otter_column_(recorder && truth.otter ? recorder->column_index(otter_columns().front())
                                             : Recorder::npos),
+      current_(truth.current, cfg.control_period),
+      current_column_(recorder && truth.current.active()
+                          ? recorder->column_index(current_columns().front())
+                          : Recorder::npos),
       n_(cfg.periods()) {
   state_.psi = wrap_to_pi(state_.psi);
   const ControllerContext& ctx = controller_.context();
@@ -237,6 +248,10 @@ bool ClosedLoop::step() {
                           n_cmd_[1],     otter_.n[0],   otter_.n[1]};
       std::copy(std::begin(o), std::end(o), row + otter_column_);
     }
+    if (current_column_ != Recorder::npos) {
+      row[current_column_] = current_.now().speed;
+      row[current_column_ + 1] = current_.now().direction;
+    }
     if (sensor_column_ != Recorder::npos) {
       const std::size_t n = SensorModel::column_names().size();
       sensors_.write_columns(row + sensor_column_);
@@ -279,7 +294,7 @@ bool ClosedLoop::step() {
   };
   if (truth_.otter) return step_otter(cmd, t);
   VesselState next = integrate_plant_with(truth_, cfg_.integrator, cfg_.substeps, s, applied,
-                                          cfg_.control_period, disturbance);
+                                          cfg_.control_period, disturbance, current_.now());
   next.psi = wrap_to_pi(next.psi);
   return advance(next, out_of_bounds(next, cfg_.bounds));
 }
@@ -293,6 +308,7 @@ bool ClosedLoop::advance(const VesselState& next, const char* why) {
     return false;
   }
   state_ = next;
+  current_.advance();  // the current of the next period
   ++k_;
   return true;
 }
@@ -303,7 +319,7 @@ bool ClosedLoop::step_otter(const Wrench&, double t) {
     const double ts = t + i * dt;
     const BodyForce b[3] = {truth_.disturbance(ts), truth_.disturbance(ts + 0.5 * dt),
                             truth_.disturbance(ts + dt)};
-    otter_ = otter_rk4_step(*truth_.otter, otter_, n_cmd_, truth_.current, dt, b);
+    otter_ = otter_rk4_step(*truth_.otter, otter_, n_cmd_, current_.now(), dt, b);
   }
   otter_.eta[5] = wrap_to_pi(otter_.eta[5]);
   VesselState next = horizontal(otter_);

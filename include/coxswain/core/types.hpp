@@ -41,4 +41,11 @@ struct BodyForce {
   double r = 0.0;
 };
 
+/// An irrotational ocean current at one instant: speed (m/s) and the direction it flows towards
+/// (rad, from north, clockwise; NED).
+struct CurrentVelocity {
+  double speed = 0.0;
+  double direction = 0.0;
+};
+
 }  // namespace coxswain

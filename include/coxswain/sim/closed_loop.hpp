@@ -96,6 +96,8 @@ std::vector<std::string> record_columns(const Controller& c, const RunMonitor* m
                                         const PlantTruth* truth = nullptr);
 /// Columns of a 6-DOF Otter (heave, roll, pitch, propeller commands and speeds).
 const std::vector<std::string>& otter_columns();
+/// Columns of an ocean current (its speed and direction over the period).
+const std::vector<std::string>& current_columns();
 std::size_t record_capacity(const LoopConfig& cfg);
 
 /// The closed loop as a stepper, for callers that drive it period by period (benchmarks, a
@@ -137,6 +139,8 @@ class ClosedLoop {
   TwinThrusters thrusters_;
   double n_cmd_[2] = {0.0, 0.0};
   std::size_t otter_column_;
+  CurrentProcess current_;  // the truth's current, one value per period
+  std::size_t current_column_;
   bool step_otter(const Wrench& cmd, double t);
   /// Takes `next` as the state, or ends the run as diverged for the reason `why` (non-null).
   bool advance(const VesselState& next, const char* why);

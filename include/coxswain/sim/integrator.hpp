@@ -6,6 +6,7 @@
 
 #include "coxswain/core/math.hpp"
 #include "coxswain/core/types.hpp"
+#include "coxswain/environment/current.hpp"
 #include "coxswain/environment/disturbance.hpp"
 #include "coxswain/vessel/maneuvering_model.hpp"
 #include "coxswain/vessel/otter.hpp"
@@ -25,7 +26,7 @@ struct PlantTruth {
   /// The 6-DOF Otter instead of the 3-DOF model (docs/vessels.md): then `params` is the
   /// horizontal nominal model, `limits` the box around the propellers' achievable set.
   std::optional<OtterModel> otter;
-  CurrentVelocity current;  // constant irrotational current (Otter)
+  CurrentSpec current;  // ocean current, constant or slowly varying (environment/current.hpp)
 };
 
 inline VesselState axpy(const VesselState& s, double a, const VesselState& d) {
@@ -62,13 +63,21 @@ inline VesselState rk4_step(F&& f, double t, const VesselState& s, double dt) {
 /// clock (the closed loop's DisturbancePhasors) stays in step with simulated time. RK4 stages 2
 /// and 3 share t + dt/2 and a step's end is the next step's start, so the disturbance is
 /// evaluated twice per step, not four times; Euler uses only the values at the steps' starts.
+/// The current `current` holds over h (zero speed: the model without current, bit for bit).
 template <class Source>
 inline VesselState integrate_plant_with(const PlantTruth& truth, IntegratorMethod method,
                                         int substeps, const VesselState& s0, const Wrench& tau,
-                                        double h, Source&& source) {
+                                        double h, Source&& source, const CurrentVelocity& current) {
   const double dt = h / substeps;
+  const bool still = current.speed == 0.0;
+  const double cn = current.speed * std::cos(current.direction);
+  const double ce = current.speed * std::sin(current.direction);
   auto f = [&](const VesselState& s, double c, double sn, const BodyForce& d) {
-    return maneuvering_derivative_cs(truth.params, truth.terms, truth.deviation, s, c, sn, tau, d);
+    if (still)
+      return maneuvering_derivative_cs(truth.params, truth.terms, truth.deviation, s, c, sn, tau,
+                                       d);
+    return maneuvering_derivative_current_cs(truth.params, truth.terms, truth.deviation, s, c, sn,
+                                             tau, d, cn, ce);
   };
   VesselState s = s0;
   BodyForce d_start = source(0);
@@ -99,6 +108,14 @@ inline VesselState integrate_plant_with(const PlantTruth& truth, IntegratorMetho
     }
   }
   return s;
+}
+
+/// The same in the truth's mean current.
+template <class Source>
+inline VesselState integrate_plant_with(const PlantTruth& truth, IntegratorMethod method,
+                                        int substeps, const VesselState& s0, const Wrench& tau,
+                                        double h, Source&& source) {
+  return integrate_plant_with(truth, method, substeps, s0, tau, h, source, truth.current.mean);
 }
 
 /// integrate_plant_with the disturbance evaluated exactly from t.

@@ -132,6 +132,32 @@ inline VesselState maneuvering_derivative_cs(const VesselParams& p, const Maneuv
   return ds;
 }
 
+/// The same in an irrotational current of NED components (current_north, current_east), constant
+/// over the step: the model of the relative velocity nu_r = nu - nu_c,
+///   M nu_r' + C(nu_r) nu_r + D(nu_r) nu_r = tau + b,   nu' = nu_r' + nu_c',
+///   nu_c = R(psi)^T [V_n, V_e, 0],   nu_c' = [r v_c, -r u_c, 0],   eta' = R(psi) nu
+/// (Fossen 2021, eqs. 6.111-6.116 and Property 10.1: for a constant irrotational current the
+/// rigid-body terms in nu equal those in nu_r, so C and D both take nu_r, as MSS and PVS
+/// integrate it). The deviation of Remark 1 scales f(nu_r).
+inline VesselState maneuvering_derivative_current_cs(const VesselParams& p,
+                                                     const ManeuveringTerms& t,
+                                                     const ModelDeviation& dev,
+                                                     const VesselState& s, double c, double sn,
+                                                     const Wrench& tau, const BodyForce& d,
+                                                     double current_north, double current_east) {
+  const double u_c = current_north * c + current_east * sn;
+  const double v_c = -current_north * sn + current_east * c;
+  VesselState rel = s;
+  rel.u -= u_c;
+  rel.v -= v_c;
+  VesselState ds = maneuvering_derivative_cs(p, t, dev, rel, c, sn, tau, d);
+  ds.x = s.u * c - s.v * sn;  // eq. (3) with the velocity over ground
+  ds.y = s.u * sn + s.v * c;
+  ds.u += s.r * v_c;
+  ds.v -= s.r * u_c;
+  return ds;
+}
+
 inline VesselState maneuvering_derivative(const VesselParams& p, const ManeuveringTerms& t,
                                           const ModelDeviation& dev, const VesselState& s,
                                           const Wrench& tau, const BodyForce& d) {

@@ -73,12 +73,6 @@ struct OtterState {
   double n[2] = {};
 };
 
-/// A constant irrotational current: speed (m/s) and the direction it flows towards (rad, NED).
-struct CurrentVelocity {
-  double speed = 0.0;
-  double direction = 0.0;
-};
-
 /// The propeller thrusts for shaft speeds n (clamped to [n_min, n_max]): k_pos n|n| forward,
 /// k_neg n|n| astern (N).
 void otter_thrust(const OtterModel& m, const double n[2], double thrust[2]);
