@@ -349,6 +349,7 @@ TEST(AftcParams, KeysAreThePaperNames) {
                                              "profile",
                                              "beta_hat_max",
                                              "beta_windup_guard",
+                                             "beta_settle_time",
                                              "sideslip_compensation",
                                              "cross_term_length",
                                              "r_d_max",

@@ -3,14 +3,18 @@
 // laws do not have (no equilibrium far from the path).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "coxswain/control/aftc.hpp"
 #include "coxswain/control/single_parameter_nn.hpp"
 #include "coxswain/core/math.hpp"
+#include "coxswain/experiment/run.hpp"
 #include "coxswain/guidance/ialos.hpp"
 #include "coxswain/observer/fcdo.hpp"
+#include "coxswain/scenario/scenario.hpp"
 #include "coxswain/sim/closed_loop.hpp"
 
 using namespace coxswain;
@@ -42,6 +46,31 @@ RunResult far_start(const AftcParams& p, double offset, double heading, double d
   return simulate(cfg, truth, s0, c, nullptr, nullptr);
 }
 
+/// The largest |beta_hat| of a run on the line north from the origin, from `offset` m east of it,
+/// cruising at u_d = 1 m/s on the course the LOS law asks for there: the approach alone.
+double largest_beta_hat(const std::string& aftc_keys, double offset, double duration) {
+  const auto scenario = [&](double psi_deg, double T) {
+    return load_scenario_text("duration: " + std::to_string(T) +
+                                  "\npath: {type: straight}\ninitial_state: {x: 0, y: " +
+                                  std::to_string(offset) + ", psi_deg: " + std::to_string(psi_deg) +
+                                  ", u: 1}\ncontroller: {type: aftc, u_d: 1, aftc: {" + aftc_keys +
+                                  "}}\noutput: {record_every: 1, lyapunov: false}\n",
+                              "approach");
+  };
+  const auto beta_hat_column = [](const RunArtifacts& run, const char* name) {
+    const Recorder& rec = *run.recorder;
+    std::vector<double> out;
+    const std::size_t j = rec.column_index(name);
+    for (std::size_t r = 0; r < rec.rows(); ++r) out.push_back(rec.data()[r * rec.columns() + j]);
+    return out;
+  };
+  const double psi_d0 = beta_hat_column(run_scenario(scenario(0.0, 0.02), "aftc"), "psi_d")[0];
+  const RunArtifacts run = run_scenario(scenario(psi_d0 * 180.0 / kPi, duration), "aftc");
+  double largest = 0.0;
+  for (double b : beta_hat_column(run, "beta_hat")) largest = std::max(largest, std::abs(b));
+  return largest;
+}
+
 }  // namespace
 
 // ------------------------------------------------------------------ profiles and gain rules
@@ -61,8 +90,8 @@ TEST(AftcProfiles, PaperProfileResolvesToSec611Values) {
   EXPECT_EQ(p.fcdo.d_bar[2], 7.0);
   EXPECT_EQ(p.fcdo.boundary_layer, 0.0);
   EXPECT_EQ(p.fcdo.power_layer_slope, 0.0);
-  for (double x : {p.beta_hat_max, p.cross_term_length, p.r_d_max, p.Theta_r_max, p.Theta_u_max,
-                   p.nn_gain_max_r, p.nn_gain_max_u, p.turn_slowdown})
+  for (double x : {p.beta_hat_max, p.beta_settle_time, p.cross_term_length, p.r_d_max,
+                   p.Theta_r_max, p.Theta_u_max, p.nn_gain_max_r, p.nn_gain_max_u, p.turn_slowdown})
     EXPECT_EQ(x, 0.0);
   for (const std::string& s :
        {p.beta_windup_guard, p.sideslip_compensation, p.conditional_adaptation, p.fcdo_power_layer})
@@ -89,7 +118,7 @@ TEST(AftcProfiles, RobustGainsFollowTheDocumentedRules) {
   EXPECT_DOUBLE_EQ(p.fcdo.d_bar[2], 10.0);                     // 5 % of 200 N m
   EXPECT_DOUBLE_EQ(p.fcdo.boundary_layer, 0.01 * 20.0 / 0.4);  // h (D1 + d_bar / bl) = 0.5
   EXPECT_DOUBLE_EQ(p.fcdo.power_layer_slope, 0.4 / 0.01);
-  EXPECT_EQ(p.turn_slowdown, 0.3);
+  EXPECT_EQ(p.turn_slowdown, 0.5);
   EXPECT_EQ(p.beta_windup_guard, "on");
   EXPECT_EQ(p.conditional_adaptation, "on");
   EXPECT_NO_THROW(validate(p));
@@ -162,6 +191,20 @@ TEST(AftcRobustGuidance, WindupGuardFreezesBetaHatAndCompensationUsesTheMeasured
   EXPECT_NE(g.state().beta_hat, 0.1);
   // At rest the floor 0.5 m/s keeps atan(v / u) from jumping: v = 0.1 gives atan(0.2).
   EXPECT_DOUBLE_EQ(g.evaluate({0.0, 0.0, 1.0, 0.0, 0.0, 0.1, 0.0}).beta_m, std::atan(0.2));
+}
+
+TEST(AftcRobustGuidance, SettleTimeKeepsTheApproachOutOfTheCrabAngle) {
+  // No disturbance, no sideslip to learn: a start 0.9 Delta off the path, inside the guard's
+  // band. The approach y_e ~ y_0 exp(-U t / Delta) feeds eq. (18) with a crab angle of about
+  // y_0 / (4 Delta) in all (aftc.cpp); waiting 3 Delta / u_d before learning leaves exp(-3) = 5 %.
+  const AftcParams robust = resolve_aftc_params(AftcParams{}, context());
+  const double Delta = robust.Delta, y0 = 0.9 * Delta, windup = y0 / (4.0 * Delta);
+  EXPECT_DOUBLE_EQ(robust.beta_settle_time, 3.0 * Delta / 1.0);
+  const double b_wait = largest_beta_hat("", y0, 8.0 * Delta);
+  const double b_no_wait = largest_beta_hat("beta_settle_time: 0", y0, 8.0 * Delta);
+  EXPECT_GT(std::abs(b_no_wait), 0.5 * windup) << b_no_wait;
+  EXPECT_LT(std::abs(b_no_wait), 1.5 * windup) << b_no_wait;
+  EXPECT_LT(std::abs(b_wait), 0.1 * windup) << b_wait;
 }
 
 // ------------------------------------------------------------------ networks
@@ -239,13 +282,13 @@ TEST(AftcRobustController, CrossTermAndVirtualRateStayBounded) {
 
 TEST(AftcRobustController, TurnSlowdownScalesTheDesiredSpeed) {
   AftcController c(context(), AftcParams{});
-  // On the path, heading reversed: psi_tilde = pi - (look-ahead angle 0): u_d (1 - 0.3).
+  // On the path, heading reversed: psi_tilde = pi - (look-ahead angle 0): u_d (1 - 0.5).
   const Measurement m{0.0, 0.0, 0.0, kLine + kPi, 1.0, 0.0, 0.0};
   c.reset(m);
   (void)c.update(m);
   const AftcStep& st = c.last_step();
-  EXPECT_NEAR(st.u_d, 1.0 * (1.0 - 0.5 * 0.3 * (1.0 - std::cos(st.psi_tilde))), 1e-15);
-  EXPECT_NEAR(st.u_d, 0.7, 1e-6);
+  EXPECT_NEAR(st.u_d, 1.0 * (1.0 - 0.5 * 0.5 * (1.0 - std::cos(st.psi_tilde))), 1e-15);
+  EXPECT_NEAR(st.u_d, 0.5, 1e-6);
   AftcController paper(context(), AftcParams::paper());
   paper.reset(m);
   (void)paper.update(m);

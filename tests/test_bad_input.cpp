@@ -113,7 +113,7 @@ std::vector<BadCase> cases() {
        "initial_state:\n  yy: 3\n",
        "",
        2,
-       {"initial_state.yy", "did you mean 'y'"}},
+       {"initial_state.yy", "did you mean 'y'", "expected one of: x, y, psi_deg, u, v, r\n"}},
       {"path type typo",
        "path:\n  type: straigth\n",
        "",

@@ -550,3 +550,27 @@ TEST(FieldRun, CaseRerunWritesTheRunOutputsWithTheBatteryRowsMetrics) {
       << r.out;
   fs::remove_all(work);
 }
+
+// Issue 10's goal on the test suite's reduced battery: AFTC with the scenario defaults (the robust
+// profile) succeeds on every feasible case; a failure prints the case and its rerun command.
+TEST(FieldRun, AftcWithTheScenarioDefaultsSucceedsOnTheWholeReducedBattery) {
+  FieldOptions o;
+  o.controllers = {"aftc"};
+  o.stride = kReducedStride;
+  o.threads = 2;
+  const FieldResult r = run_field(o);
+  ASSERT_TRUE(r.complete);
+  std::uint64_t feasible = 0, succeeded = 0;
+  for (std::size_t i = 0; i < r.cases.size(); ++i) {
+    if (!r.cases[i].feasible()) continue;
+    ++feasible;
+    const FieldRun& run = r.runs[i];
+    succeeded += run.success();
+    std::string failures;
+    for (const auto& f : run.failures) failures += " " + f;
+    EXPECT_TRUE(run.success()) << "case " << run.case_index << " fails:" << failures << "; rerun: "
+                               << field_rerun_command(r.spec, run.case_index, "aftc");
+  }
+  EXPECT_GE(feasible, 60u);
+  EXPECT_EQ(succeeded, feasible);
+}

@@ -145,7 +145,7 @@ TEST(SpeedProfile, EveryControllerTracksTheLegSpeed) {
       const double theta = row[it];
       if (theta > 60.0 + 100.0 && theta < 60.0 + 190.0) {  // second half of leg 1
         EXPECT_EQ(row[ileg], 1.0) << type;
-        // AFTC's robust turn slowdown scales the leg speed by 1 - 0.15 (1 - cos psi_tilde): on the
+        // AFTC's robust turn slowdown scales the leg speed by 1 - 0.25 (1 - cos psi_tilde): on the
         // settled leg that is within 1e-3 of it (docs/equations.md); the others use it exactly.
         if (std::string(type) == "aftc")
           EXPECT_NEAR(row[iud], 1.3, 1e-3) << type;

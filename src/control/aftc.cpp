@@ -171,6 +171,7 @@ void AftcController::reset(const Measurement& m) {
   theta_u_.reset(params_.use_nn ? params_.Theta_u_hat0 : 0.0);
   zeta_r_.reset(0.0);
   zeta_u_.reset(0.0);
+  settled_time_ = 0.0;
   state_ = collect();
   last_ = AftcStep{};
   last_.state = state_;
@@ -213,6 +214,7 @@ Wrench AftcController::update(const Measurement& m) {
   if (p.r_d_max > 0.0 && std::abs(st.r_d) > p.r_d_max) {
     st.r_d = clamp(st.r_d, -p.r_d_max, p.r_d_max);
     st.r_d_dot = 0.0;
+    st.r_d_clamped = true;
   }
   st.r_tilde = m.r - st.r_d;                               // eq. (37)
   const NominalAccel f = nominal_accel(M, m.u, m.v, m.r);  // eq. (5), nominal
@@ -266,8 +268,13 @@ Wrench AftcController::update(const Measurement& m) {
   zeta_r_.advance(st.delta_tau.tau_r, h);  // eqs. (52)-(53)
   zeta_u_.advance(st.delta_tau.tau_u, h);  // eqs. (65)-(66)
   // eqs. (18)-(19); robust windup guard: no crab-angle learning while far from the path (the
-  // LOS angle, not a crab angle, then explains the heading) or while the yaw moment saturates.
-  ialos_.advance(g, h, beta_guard_ && (std::abs(g.y_e) > p.Delta || sat_r));
+  // LOS angle, not a crab angle, then explains the heading), while r_d is clamped or the yaw
+  // moment saturates (the heading cannot follow psi_d), and for beta_settle_time after: the
+  // approach y_e ~ y_0 exp(-U t / Delta) feeds eq. (18) with y_0 Delta in all, a crab angle of
+  // y_0 / (4 Delta) that is not there; three time constants Delta / u_d leave 5 % of it.
+  const bool guarded = std::abs(g.y_e) > p.Delta || sat_r || st.r_d_clamped;
+  settled_time_ = guarded ? 0.0 : settled_time_ + h;
+  ialos_.advance(g, h, beta_guard_ && (guarded || settled_time_ < p.beta_settle_time));
 
   const AftcState next = collect();
   if (!finite(next) || !std::isfinite(tau_uc) || !std::isfinite(tau_rc)) {

@@ -40,8 +40,9 @@ void paper_values(AftcParams& p) {  // Sec. 6.1.1 and docs/equations.md's choice
   rule(p.fcdo.d_bar[1], 5.0);
   rule(p.fcdo.d_bar[2], 7.0);
   rule(p.fcdo.boundary_layer, 0.0);
-  for (double* x : {&p.beta_hat_max, &p.cross_term_length, &p.r_d_max, &p.Theta_r_max,
-                    &p.Theta_u_max, &p.nn_gain_max_r, &p.nn_gain_max_u, &p.turn_slowdown})
+  for (double* x :
+       {&p.beta_hat_max, &p.beta_settle_time, &p.cross_term_length, &p.r_d_max, &p.Theta_r_max,
+        &p.Theta_u_max, &p.nn_gain_max_r, &p.nn_gain_max_u, &p.turn_slowdown})
     rule(*x, 0.0);
 }
 
@@ -65,6 +66,8 @@ void robust_values(AftcParams& p, const ControllerContext& ctx) {
   rule(p.k_beta, 1.0 / (4.0 * Delta * Delta));
   rule(p.beta_hat_max, 0.5);  // Assumption 3's small beta: 0.5 rad (29 deg)
   rule(p.cross_term_length, Delta);
+  // Three guidance time constants Delta / u_d of settling before eq. (18) learns (aftc.cpp).
+  rule(p.beta_settle_time, 3.0 * Delta / u_d);
 
   // Yaw: heading bandwidth k_psi = 3 u_d / Delta (three times the guidance's own rate u_d / Delta),
   // the yaw-rate loop three times faster again (omega_r = k_r / m33 = 3 k_psi), surge at k_psi.
@@ -85,7 +88,7 @@ void robust_values(AftcParams& p, const ControllerContext& ctx) {
   // Theta_hat itself bounded where the gain bound is reached at phi = 1.
   rule(p.Theta_r_max, p.nn_gain_max_r / p.c_r);
   rule(p.Theta_u_max, p.nn_gain_max_u / p.c_u);
-  rule(p.turn_slowdown, 0.3);
+  rule(p.turn_slowdown, 0.5);  // half of u_d heading the wrong way (docs/equations.md)
 
   // Filters scale with h: the paper's values at h = 0.01 s (iota h = 0.2, D1 h = 0.1).
   rule(p.td3.iota, std::min(20.0, 0.2 / h));

@@ -254,8 +254,9 @@ void MapReader::finish() {
     std::string msg = "unknown key '" + key + "'";
     const std::string near = closest_match(key, known_);
     if (!near.empty()) msg += " (did you mean '" + near + "'?)";
-    std::string allowed;
-    for (const auto& k : known_) allowed += (allowed.empty() ? "" : ", ") + k;
+    std::string allowed;  // a key read twice (checked for null, then read) is listed once
+    for (auto k = known_.begin(); k != known_.end(); ++k)
+      if (std::find(known_.begin(), k, *k) == k) allowed += (allowed.empty() ? "" : ", ") + *k;
     msg += "; expected one of: " + allowed;
     ctx_.error(it->first, key_path(key.c_str()), msg);
   }

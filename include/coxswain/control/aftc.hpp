@@ -86,6 +86,7 @@ struct AftcParams {
   // Numbers: 0 = off; switches: "auto" (= on in robust, off in paper), "on", "off".
   double beta_hat_max = kAuto;                  // projection of beta_hat onto [-max, max] (rad)
   std::string beta_windup_guard = "auto";       // beta_hat frozen far from the path / saturated
+  double beta_settle_time = kAuto;              // and until settled near the path this long (s)
   std::string sideslip_compensation = "auto";   // psi_d corrected by the measured sideslip
   double cross_term_length = kAuto;             // Lambda of the scaled cross term (m)
   double r_d_max = kAuto;                       // bound of the virtual yaw rate r_d (rad/s)
@@ -167,7 +168,11 @@ void visit_params(V& v, AftcParams& p) {
   v.number("beta_hat_max", p.beta_hat_max, nonneg_a, "rad",
            "robust: projection of beta_hat (eq. 18) onto [-max, max]; 0 = none");
   v.choice("beta_windup_guard", p.beta_windup_guard, sw,
-           "robust: eq. (18) frozen while |y_e| > Delta or the yaw input saturates");
+           "robust: eq. (18) frozen while |y_e| > Delta, r_d is clamped or the yaw input "
+           "saturates, and until beta_settle_time after");
+  v.number("beta_settle_time", p.beta_settle_time, nonneg_a, "s",
+           "robust, with beta_windup_guard: eq. (18) runs only after the guard's conditions have "
+           "been false this long; auto = 3 Delta / u_d");
   v.choice("sideslip_compensation", p.sideslip_compensation, sw,
            "robust: psi_d of eq. (17) corrected by the measured sideslip atan(v / u)");
   v.number(
@@ -230,24 +235,25 @@ struct AftcState {
 /// One update's intermediate quantities, all from the states at its start (so they match the
 /// measurement it was given). Read by the Lyapunov monitor and by tests.
 struct AftcStep {
-  AftcState state;         // the states the update started from
-  IalosOutput guidance;    // eqs. (7)-(19)
-  FcdoEstimate fcdo;       // eqs. (27), (29); zero when use_fcdo is off
-  Derivative2 psi_dc;      // psi_dc, its rate and acceleration (unwrapped), eq. (47)
-  Derivative1 vartheta_c;  // vartheta_c and its rate, eq. (48)
-  double beta = 0.0;       // the beta used in delta (beta_hat or atan2(v, u))
-  double psi_tilde = 0.0;  // eq. (34), wrapped
-  double delta = 0.0;      // eq. (24)
-  double vartheta = 0.0;   // U delta y_e
-  double r_d = 0.0;        // eq. (38)
-  double r_d_dot = 0.0;    // eq. (49)
-  double r_tilde = 0.0;    // eq. (37)
-  double u_d = 0.0;        // desired surge speed used (u_d, or reduced by turn_slowdown)
-  double u_tilde = 0.0;    // eq. (55)
-  double phi_r = 0.0;      // eq. (45)
-  double phi_u = 0.0;      // eq. (61)
-  Wrench command;          // eqs. (54), (67)
-  Wrench delta_tau;        // sat(command) - command with ctx.limits, eq. (6)
+  AftcState state;           // the states the update started from
+  IalosOutput guidance;      // eqs. (7)-(19)
+  FcdoEstimate fcdo;         // eqs. (27), (29); zero when use_fcdo is off
+  Derivative2 psi_dc;        // psi_dc, its rate and acceleration (unwrapped), eq. (47)
+  Derivative1 vartheta_c;    // vartheta_c and its rate, eq. (48)
+  double beta = 0.0;         // the beta used in delta (beta_hat or atan2(v, u))
+  double psi_tilde = 0.0;    // eq. (34), wrapped
+  double delta = 0.0;        // eq. (24)
+  double vartheta = 0.0;     // U delta y_e
+  double r_d = 0.0;          // eq. (38)
+  bool r_d_clamped = false;  // robust: |r_d| held at r_d_max
+  double r_d_dot = 0.0;      // eq. (49)
+  double r_tilde = 0.0;      // eq. (37)
+  double u_d = 0.0;          // desired surge speed used (u_d, or reduced by turn_slowdown)
+  double u_tilde = 0.0;      // eq. (55)
+  double phi_r = 0.0;        // eq. (45)
+  double phi_u = 0.0;        // eq. (61)
+  Wrench command;            // eqs. (54), (67)
+  Wrench delta_tau;          // sat(command) - command with ctx.limits, eq. (6)
 };
 
 class AftcController final : public Controller {
@@ -300,7 +306,8 @@ class AftcController final : public Controller {
 
   AftcParams params_;
   BetaSource beta_source_;
-  bool beta_guard_ = false;  // robust: beta_windup_guard resolved on
+  bool beta_guard_ = false;    // robust: beta_windup_guard resolved on
+  double settled_time_ = 0.0;  // robust: time since the windup guard last froze beta_hat
   Differentiator differentiator_;
   Ialos ialos_;
   TrackingDifferentiator3 td3_;
