@@ -32,9 +32,11 @@ int run_one_case(const FieldArgs& a, const std::vector<std::string>& types) {
   const Scenario s = field_case_scenario(spec, c);
   const std::string out =
       a.out_dir.empty() ? "out/field-case-" + std::to_string(c.index) : a.out_dir;
-  for (const auto& t : types)
-    for (const auto& w : step_size_warnings(s, t))
-      std::fprintf(stderr, "warning: %s: %s\n", t.c_str(), w.c_str());
+  for (const auto& t : types) {
+    std::vector<std::string> warnings, kinds;
+    add_pre_run_warnings(s, t, warnings, kinds);
+    for (const auto& w : warnings) std::fprintf(stderr, "warning: %s: %s\n", t.c_str(), w.c_str());
+  }
   prepare_output_dir(out, {"compare.json", "compare.md"}, a.force);
   std::printf("case       %llu of %s:", static_cast<unsigned long long>(c.index),
               spec.source.c_str());

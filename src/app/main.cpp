@@ -52,7 +52,7 @@ int exit_code(RunStatus status) {
 /// Warnings found after the run (those before it were printed when it started).
 void print_run_warnings(const RunArtifacts& run, const std::string& prefix = "") {
   for (std::size_t i = 0; i < run.warnings.size(); ++i)
-    if (run.warning_kinds[i] != kWarningStepSize)
+    if (run.warning_kinds[i] != kWarningStepSize && run.warning_kinds[i] != kWarningPathFit)
       std::fprintf(stderr, "warning: %s%s\n", prefix.c_str(), run.warnings[i].c_str());
 }
 
@@ -83,10 +83,11 @@ void print_summary(const Scenario& s, const RunArtifacts& run) {
                 run.result.monitor->final, run.result.monitor->max);
 }
 
-/// Step-size warnings, printed before a run starts (they are in summary.json too).
+/// Step-size and path-fit warnings, printed before a run starts (they are in summary.json too).
 void print_warnings(const Scenario& s, const std::string& type, const std::string& prefix = "") {
-  for (const auto& w : step_size_warnings(s, type))
-    std::fprintf(stderr, "warning: %s%s\n", prefix.c_str(), w.c_str());
+  std::vector<std::string> warnings, kinds;
+  add_pre_run_warnings(s, type, warnings, kinds);
+  for (const auto& w : warnings) std::fprintf(stderr, "warning: %s%s\n", prefix.c_str(), w.c_str());
 }
 
 /// `text` as one word for a POSIX shell: as is when it is safe, else in single quotes.

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "coxswain/control/aftc.hpp"
+#include "coxswain/path/path.hpp"
 
 namespace coxswain {
 namespace {
@@ -57,8 +58,10 @@ void robust_values(AftcParams& p, const ControllerContext& ctx) {
 
   // Guidance: a look-ahead of a few lengths, and at least four yaw time constants of travel,
   // so that the heading loop is faster than the geometry it follows (Fossen 2021, ch. 12:
-  // Delta of 1.5-2.5 L for LOS steering is the usual range).
-  rule(p.Delta, std::max(2.5 * L, 4.0 * u_d * M.m33 / M.d33));
+  // Delta of 1.5-2.5 L for LOS steering is the usual range). The lengths yield to the path's
+  // smallest radius (a look-ahead beyond it aims across the bend); the yaw time constants do not
+  // (below them the heading loop cannot follow; path_fit_warnings() says so).
+  rule(p.Delta, std::max(std::min(2.5 * L, smallest_radius(ctx.path)), 4.0 * u_d * M.m33 / M.d33));
   const double Delta = p.Delta;
   // k_beta: eq. (18) drives beta_hat towards U Delta y_e / norm (m^2/s, not rad); scaled by
   // 1 / (4 Delta^2) it is an integral LOS with the rate U y_e / (4 Delta norm) (Borhaug 2008's

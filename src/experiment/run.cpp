@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "coxswain/experiment/output.hpp"
+#include "coxswain/experiment/path_fit.hpp"
 #include "coxswain/sim/lyapunov_monitor.hpp"
 
 namespace coxswain {
@@ -148,13 +149,24 @@ std::string fault_warning(const RunResult& r) {
   return b;
 }
 
+void add_pre_run_warnings(const Scenario& s, const std::string& controller_type,
+                          std::vector<std::string>& warnings, std::vector<std::string>& kinds) {
+  for (auto& w : step_size_warnings(s, controller_type)) {
+    warnings.push_back(std::move(w));
+    kinds.emplace_back(kWarningStepSize);
+  }
+  for (auto& w : path_fit_warnings(s, controller_type)) {
+    warnings.push_back(std::move(w));
+    kinds.emplace_back(kWarningPathFit);
+  }
+}
+
 RunArtifacts run_scenario(const Scenario& s, const std::string& controller_type,
                           const std::string& out_dir) {
   RunArtifacts run;
   std::unique_ptr<Controller> controller = make_controller(s, controller_type);
   run.controller = controller->type();
-  run.warnings = step_size_warnings(s, run.controller);
-  run.warning_kinds.assign(run.warnings.size(), kWarningStepSize);
+  add_pre_run_warnings(s, run.controller, run.warnings, run.warning_kinds);
   std::unique_ptr<RunMonitor> monitor = s.output.lyapunov ? make_monitor(*controller) : nullptr;
   const auto columns = record_columns(*controller, monitor.get(), &s.loop, &s.truth);
   const bool stream = s.output.stream && !out_dir.empty();

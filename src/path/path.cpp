@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "coxswain/core/math.hpp"
@@ -131,6 +132,21 @@ double max_curvature(const Path& path, double lo, double hi, double step) {
   for (double k = 0; k < n; ++k)
     best = std::max(best, std::abs(curvature(evaluate(path, lo + k * step))));
   return best;
+}
+
+double smallest_radius(const Path& path) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (std::holds_alternative<StraightLine>(path)) return kInf;
+  if (const auto* c = std::get_if<CirclePath>(&path)) return c->radius;
+  if (const auto* sine = std::get_if<SineCurve>(&path)) {
+    // One period of the sine's argument theta / lambda holds every curvature it has.
+    const double k =
+        max_curvature(path, 0.0, 2.0 * kPi * sine->wavelength, 0.01 * sine->wavelength);
+    return k > 0.0 ? 1.0 / k : kInf;
+  }
+  double r = kInf;
+  for (const auto& corner : std::get<PolylinePath>(path).corners()) r = std::min(r, corner.radius);
+  return r;
 }
 
 double nearest_theta(const Path& path, double x, double y, double lo, double hi) {

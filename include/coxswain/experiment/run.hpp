@@ -14,13 +14,14 @@ struct RunArtifacts {
   RunResult result;
   std::unique_ptr<Recorder> recorder;      // in-memory record (empty when streamed to disk)
   std::vector<std::string> warnings;       // e.g. step size too large for a chosen bandwidth
-  std::vector<std::string> warning_kinds;  // one per warning: kWarningStepSize, kWarningFaults
+  std::vector<std::string> warning_kinds;  // one per warning: kWarningStepSize, kWarningFaults, ...
 };
 
 /// The kinds of warnings (summary.json `warning_kinds`, runs.csv `warnings`, campaign.json
 /// `warnings`; docs/reliability.md, "Warnings").
 inline constexpr const char* kWarningStepSize = "step_size";  // step_size_warnings(), before a run
 inline constexpr const char* kWarningFaults = "faults";       // fault_warning(), after it
+inline constexpr const char* kWarningPathFit = "path_fit";    // path_fit_warnings(), before a run
 
 /// The warning of a run in which the controller returned its safe command in some period: how
 /// many periods, the share, the time of the first and the count in the last fifth ("" when it
@@ -30,7 +31,7 @@ std::string fault_warning(const RunResult& r);
 /// Runs `s` under `controller_type` (the scenario's own if empty). With `out_dir` not empty,
 /// writes out_dir/timeseries.csv and out_dir/summary.json (atomically; the directory must exist;
 /// summary.json last, so that when present it describes the CSV beside it). Fills `warnings`
-/// with step_size_warnings() and, after the run, fault_warning(). Throws ScenarioError when the
+/// with add_pre_run_warnings() and, after the run, fault_warning(). Throws ScenarioError when the
 /// in-memory record would exceed kMaxInMemoryRecordBytes, OutputError when a file cannot be
 /// written.
 RunArtifacts run_scenario(const Scenario& s, const std::string& controller_type = "",
@@ -41,6 +42,11 @@ RunArtifacts run_scenario(const Scenario& s, const std::string& controller_type 
 /// sideslip and path-variable gains). Errors, not warnings, where the controller refuses h.
 std::vector<std::string> step_size_warnings(const Scenario& s,
                                             const std::string& controller_type = "");
+
+/// The warnings known before a run, in order: step_size_warnings(), then path_fit_warnings()
+/// (path_fit.hpp), appended to `warnings` with their kinds appended to `kinds`.
+void add_pre_run_warnings(const Scenario& s, const std::string& controller_type,
+                          std::vector<std::string>& warnings, std::vector<std::string>& kinds);
 
 /// Largest in-memory record run_scenario() allocates (bytes); beyond it, ScenarioError.
 inline constexpr double kMaxInMemoryRecordBytes = 4.0 * 1024 * 1024 * 1024;

@@ -92,6 +92,11 @@ double curvature(const PathPoint& p);
 /// for lines and circles, and for a polyline's fillets whenever `step` is below their length.
 double max_curvature(const Path& path, double lo, double hi, double step = 0.25);
 
+/// The smallest radius of curvature of the whole path (m): infinite for a line, the radius of a
+/// circle, that at the paper's sine's tightest point, the smallest fillet of a polyline (0 when
+/// a corner is sharp).
+double smallest_radius(const Path& path);
+
 /// theta in [lo, hi] of the point nearest to (x, y): a coarse scan, then Newton steps on the
 /// squared distance. Used once, to start the path variable from the initial position.
 double nearest_theta(const Path& path, double x, double y, double lo, double hi);

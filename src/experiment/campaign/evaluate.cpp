@@ -62,8 +62,7 @@ EvaluationRow evaluate_text(const std::string& text, const std::string& source,
     const Scenario s = load_scenario_text(text, source, overrides);
     const std::unique_ptr<Controller> c = make_controller(s, controller);
     row.controller = c->type();
-    row.warnings = step_size_warnings(s, row.controller);
-    row.warning_kinds.assign(row.warnings.size(), kWarningStepSize);
+    add_pre_run_warnings(s, row.controller, row.warnings, row.warning_kinds);
     const RunResult r = simulate(s.loop, s.truth, s.initial, *c, nullptr, nullptr);
     const std::string faults = fault_warning(r);
     if (!faults.empty()) {

@@ -1,0 +1,71 @@
+// Whether the vessel can follow the scenario's path at its desired speed (path_fit.hpp).
+#include "coxswain/experiment/path_fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "coxswain/control/aftc.hpp"
+#include "coxswain/vessel/steady_state.hpp"
+
+namespace coxswain {
+namespace {
+
+std::string number(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", x);
+  return b;
+}
+
+/// The fastest desired speed of the run: u_d, or the fastest leg of a mission.
+double fastest_speed(const Scenario& s) {
+  double u = s.controller.u_d;
+  for (double v : s.route.leg_speed) u = std::max(u, v);
+  return u;
+}
+
+}  // namespace
+
+std::vector<std::string> path_fit_warnings(const Scenario& s, const std::string& controller_type) {
+  std::vector<std::string> w;
+  const std::string type = controller_type.empty() ? s.controller.type : controller_type;
+  const double u = fastest_speed(s), radius = smallest_radius(s.path);
+  const double kappa = std::isfinite(radius) && radius > 0.0 ? 1.0 / radius : 0.0;
+  const std::string where = kappa > 0.0
+                                ? "on the path's tightest turn (radius " + number(radius) + " m)"
+                                : "on a straight leg";
+  const std::string at = " at u_d = " + number(u) + " m/s " + where;
+
+  // The steady demand on the true plant with the largest disturbance on each axis, as the field
+  // battery's feasibility check (docs/field.md), against the limits themselves. Sharp corners
+  // (radius 0) are turned at the waypoints, not sailed as arcs: only the legs are checked.
+  // steady_turn() solves the diagonal model of eq. (4) only: for the general 3-DOF model and the
+  // Otter (issue 11) nothing is said rather than something wrong.
+  if (!s.truth.otter && s.truth.terms.diagonal()) {
+    const BodyForce bound{s.truth.disturbance.u.bound(), s.truth.disturbance.v.bound(),
+                          s.truth.disturbance.r.bound()};
+    const SteadyDemand d = steady_demand(s.truth.params, s.truth.deviation, u, kappa, bound);
+    for (const std::string& why : steady_shortfalls(d, s.truth.limits, {1.0, 0.5}))
+      w.push_back("the vessel cannot follow the path" + at + ": " + why +
+                  "; lower u_d (controller.u_d, the legs' speeds) or widen the path's turns");
+  }
+
+  // A look-ahead longer than the tightest radius aims the LOS vector across the bend.
+  double Delta = 0.0;
+  std::string key;
+  if (type == "aftc") {
+    Delta = resolve_aftc_params(s.controller.aftc, controller_context(s)).Delta;
+    key = "controller.aftc.Delta";
+  } else if (type == "los-pid") {
+    const GuidanceParams& g = s.controller.los_pid.guidance;
+    Delta = g.Delta + g.lookahead_time * u;
+    key = "controller.los_pid.guidance.Delta";
+  }
+  if (Delta > radius && radius > 0.0)
+    w.push_back(key + " = " + number(Delta) + " m is longer than the path's smallest radius of " +
+                "curvature (" + number(radius) + " m): the LOS vector cuts across the bend, " +
+                "and the vessel follows a wider curve than the path");
+  return w;
+}
+
+}  // namespace coxswain
