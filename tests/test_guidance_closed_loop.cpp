@@ -103,3 +103,31 @@ TEST(GuidanceClosedLoop, OnAMissionLosKeepsItsOffsetTheOthersShrinkIt) {
       EXPECT_LT(std::abs(sum / n), 0.3);
   }
 }
+
+// AFTC with law los (IALOS with beta_hat frozen at 0, docs/guidance.md "AFTC"), under the same
+// 10 N sway force: beta_hat never moves; in the paper profile the vessel keeps LOS's offset
+// Delta tan(beta) (Delta = 10 m, the paper's); in the robust profile the sideslip compensation
+// takes the measured crab out of psi_d and the offset goes.
+TEST(GuidanceClosedLoop, AftcWithLosKeepsLosOffsetUnlessItCompensatesTheSideslip) {
+  for (const char* profile : {"paper", "robust"}) {
+    SCOPED_TRACE(profile);
+    const Scenario s =
+        load_scenario_text(kScenario, "guidance-current.yaml",
+                           {"controller.type=aftc", "controller.aftc.guidance.law=los",
+                            std::string("controller.aftc.profile=") + profile,
+                            "controller.aftc.Delta=10", "controller.aftc.fcdo_boundary_layer=0.5"});
+    const RunArtifacts run = run_scenario(s);
+    ASSERT_EQ(run.result.status, RunStatus::ok);
+    const Recorder& rec = *run.recorder;
+    const std::size_t iy = rec.column_index("y_e"), ib = rec.column_index("beta_hat");
+    for (std::size_t r = 0; r < rec.rows(); ++r)
+      ASSERT_EQ(rec.data()[r * rec.columns() + ib], 0.0) << "row " << r;
+    const double y_e = rec.data()[(rec.rows() - 1) * rec.columns() + iy];
+    const VesselState& f = run.result.final_state;
+    EXPECT_NEAR(f.v / f.u, 0.1, 5e-3);  // the crab the force asks for
+    if (std::string(profile) == "paper")
+      EXPECT_NEAR(std::abs(y_e), kDelta * f.v / f.u, 0.02);  // ~1 m
+    else
+      EXPECT_LT(std::abs(y_e), 0.02);
+  }
+}

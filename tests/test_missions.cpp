@@ -363,13 +363,18 @@ TEST(MissionScenario, BadPlanExitsTwoAndWritesNothing) {
 }
 
 TEST(MissionScenario, AftcRefusesLawsItsDerivationDoesNotCover) {
-  EXPECT_NO_THROW(load_scenario("paper/straight-weak", {"controller.aftc.guidance.law=ialos"}));
-  for (const char* law : {"los", "ilos", "alos"}) {
+  EXPECT_EQ(load_scenario("paper/straight-weak", {"controller.aftc.guidance.law=ialos"})
+                .controller.aftc.guidance_law,
+            "ialos");
+  EXPECT_EQ(load_scenario("paper/straight-weak", {"controller.aftc.guidance.law=los"})
+                .controller.aftc.guidance_law,
+            "los");
+  for (const char* law : {"ilos", "alos"}) {
     try {
       load_scenario("paper/straight-weak", {std::string("controller.aftc.guidance.law=") + law});
       ADD_FAILURE() << law << " accepted";
     } catch (const ScenarioError& e) {
-      EXPECT_NE(std::string(e.what()).find("AFTC takes law ialos only"), std::string::npos)
+      EXPECT_NE(std::string(e.what()).find("AFTC takes law ialos or los only"), std::string::npos)
           << e.what();
     }
   }

@@ -92,6 +92,9 @@ AftcController::AftcController(ControllerContext ctx, AftcParams params)
   if (!(h * params_.sigma_r <= 1.0)) throw std::invalid_argument("sigma_r must be <= 1 / h");
   if (!(h * params_.sigma_u <= 1.0)) throw std::invalid_argument("sigma_u must be <= 1 / h");
   beta_guard_ = switch_on(params_.beta_windup_guard);
+  los_ = params_.guidance_law == "los";
+  if (!los_ && params_.guidance_law != "ialos")
+    throw std::invalid_argument("guidance_law must be ialos or los");
   declare_signals({"psi_dc", "beta_hat", "d_u_hat", "d_v_hat", "d_r_hat", "Theta_u_hat",
                    "Theta_r_hat", "zeta_u", "zeta_r", "r_d", "psi_tilde", "r_tilde", "u_tilde",
                    "vartheta_c", "delta"});
@@ -158,10 +161,11 @@ void AftcController::reset(const Measurement& m) {
     fault_ = true;  // start from the origin at rest; the first finite update takes over
     m0 = Measurement{m.t, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   }
-  ialos_.reset(initial_theta(ctx_.path, m0.x, m0.y), params_.beta_hat0, m0.psi);
+  const double beta_hat0 = los_ ? 0.0 : params_.beta_hat0;
+  ialos_.reset(initial_theta(ctx_.path, m0.x, m0.y), beta_hat0, m0.psi);
   AftcStep st;
   front_end(m0, st);
-  ialos_.reset(st.guidance.theta, params_.beta_hat0, st.guidance.psi_d_unwrapped);
+  ialos_.reset(st.guidance.theta, beta_hat0, st.guidance.psi_d_unwrapped);
   td3_.reset(st.guidance.psi_d_unwrapped);  // at rest on the first psi_d
   psi_filter_.reset(st.guidance.psi_d_unwrapped);
   td2_.reset(st.vartheta);  // at rest on the first vartheta
@@ -274,7 +278,8 @@ Wrench AftcController::update(const Measurement& m) {
   // y_0 / (4 Delta) that is not there; three time constants Delta / u_d leave 5 % of it.
   const bool guarded = std::abs(g.y_e) > p.Delta || sat_r || st.r_d_clamped;
   settled_time_ = guarded ? 0.0 : settled_time_ + h;
-  ialos_.advance(g, h, beta_guard_ && (guarded || settled_time_ < p.beta_settle_time));
+  // Law los: IALOS with beta_hat frozen at 0 (docs/guidance.md, "AFTC").
+  ialos_.advance(g, h, los_ || (beta_guard_ && (guarded || settled_time_ < p.beta_settle_time)));
 
   const AftcState next = collect();
   if (!finite(next) || !std::isfinite(tau_uc) || !std::isfinite(tau_rc)) {

@@ -531,26 +531,24 @@ void read_guidance(MapReader& r, GuidanceParams& p, const Path& path) {
 }
 
 /// controller.aftc.guidance: AFTC's backstepping yaw law is derived for IALOS (its delta of
-/// eq. (24) and the beta_hat law of eq. (18) come from eq. (17)), so law ialos on the path
-/// variable is the one combination it accepts; its gains are AFTC's own (k_beta, Delta, k_s).
-/// Every other choice is refused with the reason (docs/guidance.md, "AFTC").
-void read_aftc_guidance(MapReader& a, ReadContext& ctx) {
+/// eq. (24) and the beta_hat law of eq. (18) come from eq. (17)), and goes through for LOS, IALOS
+/// with beta_hat frozen at 0; law ialos or los on the path variable are the combinations it
+/// accepts; their gains are AFTC's own (k_beta, Delta, k_s). Every other choice is refused with
+/// the reason (docs/guidance.md, "AFTC").
+void read_aftc_guidance(MapReader& a, ReadContext& ctx, AftcParams& p) {
   if (!a.has("guidance")) return;
   MapReader g(a.node("guidance"), "controller.aftc.guidance", ctx);
   if (!g.valid()) return;
   std::string law = "ialos", reference = "path";
-  g.choice("law", law, {"los", "ilos", "alos", "ialos"}, "heading law (AFTC: ialos only)");
+  g.choice("law", law, {"los", "ilos", "alos", "ialos"}, "heading law (AFTC: ialos or los)");
   g.choice("reference", reference, {"path", "waypoints"}, "reference (AFTC: path only)");
   g.finish();
-  if (law == "los")
+  if (law == "ialos" || law == "los")
+    p.guidance_law = law;
+  else
     ctx.error(g.yaml()["law"], "controller.aftc.guidance.law",
-              "AFTC takes law ialos only: los (IALOS with beta_hat frozen at 0) is sound for its "
-              "backstepping design but not implemented in AFTC yet (docs/guidance.md, AFTC); use "
-              "controller type los-pid for it");
-  else if (law != "ialos")
-    ctx.error(g.yaml()["law"], "controller.aftc.guidance.law",
-              "AFTC takes law ialos only: its yaw law (eqs. (24), (38), (54)) is the backstepping "
-              "of eq. (17) with the sideslip law (18), and the derivation for '" +
+              "AFTC takes law ialos or los only: its yaw law (eqs. (24), (38), (54)) is the "
+              "backstepping of eq. (17) with the sideslip law (18), and the derivation for '" +
                   law +
                   "' has not been done (docs/guidance.md, AFTC); use controller type los-pid "
                   "for that law");
@@ -573,7 +571,7 @@ void read_controller(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
   }
   {
     MapReader a(r.node("aftc"), "controller.aftc", ctx);
-    read_aftc_guidance(a, ctx);
+    read_aftc_guidance(a, ctx, s.controller.aftc);
     ParamsReader<AftcParams>::read(a, s.controller.aftc);
   }
   {

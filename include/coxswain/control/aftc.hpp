@@ -105,6 +105,9 @@ struct AftcParams {
   bool finite_time_aux = true;           // false: k_zeta0 terms dropped (linear auxiliary systems)
   std::string differentiator = "td";     // "td" (eqs. 47-48) | "first_order" (ablation)
   double filter_time_constant = 0.05;    // T of the first-order replacement (s), >= h
+  // controller.aftc.guidance.law (read with the guidance section, not a gain): "ialos", or "los",
+  // IALOS with beta_hat frozen at 0 (docs/guidance.md, "AFTC").
+  std::string guidance_law = "ialos";
 
   /// The paper profile with every value resolved: exactly the published laws (Sec. 6.1.1).
   static AftcParams paper();
@@ -308,6 +311,7 @@ class AftcController final : public Controller {
   BetaSource beta_source_;
   bool beta_guard_ = false;    // robust: beta_windup_guard resolved on
   double settled_time_ = 0.0;  // robust: time since the windup guard last froze beta_hat
+  bool los_ = false;           // guidance law los: eq. (18) never runs, beta_hat = 0
   Differentiator differentiator_;
   Ialos ialos_;
   TrackingDifferentiator3 td3_;
