@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "coxswain/control/aftc.hpp"
 #include "coxswain/experiment/run.hpp"
 
 using namespace coxswain;
@@ -105,9 +106,13 @@ TEST(GuidanceClosedLoop, OnAMissionLosKeepsItsOffsetTheOthersShrinkIt) {
 }
 
 // AFTC with law los (IALOS with beta_hat frozen at 0, docs/guidance.md "AFTC"), under the same
-// 10 N sway force: beta_hat never moves; in the paper profile the vessel keeps LOS's offset
-// Delta tan(beta) (Delta = 10 m, the paper's); in the robust profile the sideslip compensation
-// takes the measured crab out of psi_d and the offset goes.
+// 10 N sway force: beta_hat never moves. In the paper profile the vessel keeps an offset, smaller
+// than LOS-PID's Delta tan(beta): AFTC's heading loop has no integral, and in steady state
+// r_d = 0 of eq. (38) holds the heading error psi_tilde = -vartheta / k_psi = -U delta y_e / k_psi
+// with delta = Delta / rho (eq. 24 with beta = beta_hat = 0 and psi_tilde small), so a zero
+// course error needs atan(y_e / Delta) + U Delta y_e / (rho k_psi) = beta, rho^2 = Delta^2 + y_e^2.
+// In the robust profile the sideslip compensation takes the measured crab out of psi_d and the
+// offset goes.
 TEST(GuidanceClosedLoop, AftcWithLosKeepsLosOffsetUnlessItCompensatesTheSideslip) {
   for (const char* profile : {"paper", "robust"}) {
     SCOPED_TRACE(profile);
@@ -122,12 +127,22 @@ TEST(GuidanceClosedLoop, AftcWithLosKeepsLosOffsetUnlessItCompensatesTheSideslip
     const std::size_t iy = rec.column_index("y_e"), ib = rec.column_index("beta_hat");
     for (std::size_t r = 0; r < rec.rows(); ++r)
       ASSERT_EQ(rec.data()[r * rec.columns() + ib], 0.0) << "row " << r;
-    const double y_e = rec.data()[(rec.rows() - 1) * rec.columns() + iy];
+    const double y_e = std::abs(rec.data()[(rec.rows() - 1) * rec.columns() + iy]);
     const VesselState& f = run.result.final_state;
-    EXPECT_NEAR(f.v / f.u, 0.1, 5e-3);  // the crab the force asks for
-    if (std::string(profile) == "paper")
-      EXPECT_NEAR(std::abs(y_e), kDelta * f.v / f.u, 0.02);  // ~1 m
-    else
-      EXPECT_LT(std::abs(y_e), 0.02);
+    const double beta = std::atan(f.v / f.u), U = std::hypot(f.u, f.v);
+    EXPECT_NEAR(std::tan(beta), 0.1, 5e-3);  // the crab the force asks for
+    if (std::string(profile) == "robust") {
+      EXPECT_LT(y_e, 0.02);
+      continue;
+    }
+    const double k_psi = resolve_aftc_params(s.controller.aftc, controller_context(s)).k_psi;
+    EXPECT_EQ(k_psi, 12.0);  // the paper's
+    const auto course_error = [&](double y) {
+      return std::atan(y / kDelta) + U * kDelta * y / (std::hypot(kDelta, y) * k_psi) - beta;
+    };
+    double lo = 0.0, hi = kDelta * std::tan(beta);  // course_error(lo) < 0 < course_error(hi)
+    for (int k = 0; k < 60; ++k) (course_error(0.5 * (lo + hi)) < 0.0 ? lo : hi) = 0.5 * (lo + hi);
+    EXPECT_NEAR(y_e, lo, 0.01) << "closed form " << lo << ", LOS-PID's " << kDelta * std::tan(beta);
+    EXPECT_LT(y_e, 0.6 * kDelta * std::tan(beta));
   }
 }
