@@ -10,6 +10,7 @@
 
 #include "cli_support.hpp"
 #include "coxswain/core/math.hpp"
+#include "coxswain/core/text.hpp"
 #include "coxswain/experiment/field.hpp"
 #include "coxswain/experiment/output.hpp"
 #include "coxswain/experiment/run.hpp"
@@ -18,10 +19,7 @@ namespace coxswain::cli {
 namespace {
 
 std::string fmt(double x) {
-  if (std::isnan(x)) return "never";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", x);
-  return b;
+  return std::isnan(x) ? "never" : short_number(x);
 }
 
 /// --case N: the case's scenario under each controller, written as `coxswain compare` writes it

@@ -6,16 +6,11 @@
 #include <cstdio>
 
 #include "coxswain/control/aftc.hpp"
+#include "coxswain/core/text.hpp"
 #include "coxswain/vessel/steady_state.hpp"
 
 namespace coxswain {
 namespace {
-
-std::string number(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", x);
-  return b;
-}
 
 /// The fastest desired speed of the run: u_d, or the fastest leg of a mission.
 double fastest_speed(const Scenario& s) {
@@ -31,10 +26,10 @@ std::vector<std::string> path_fit_warnings(const Scenario& s, const std::string&
   const std::string type = controller_type.empty() ? s.controller.type : controller_type;
   const double u = fastest_speed(s), radius = smallest_radius(s.path);
   const double kappa = std::isfinite(radius) && radius > 0.0 ? 1.0 / radius : 0.0;
-  const std::string where = kappa > 0.0
-                                ? "on the path's tightest turn (radius " + number(radius) + " m)"
-                                : "on a straight leg";
-  const std::string at = " at u_d = " + number(u) + " m/s " + where;
+  const std::string where =
+      kappa > 0.0 ? "on the path's tightest turn (radius " + short_number(radius) + " m)"
+                  : "on a straight leg";
+  const std::string at = " at u_d = " + short_number(u) + " m/s " + where;
 
   // The steady demand on the true plant with the largest disturbance on each axis, as the field
   // battery's feasibility check (docs/field.md), against the limits themselves. Sharp corners
@@ -62,8 +57,9 @@ std::vector<std::string> path_fit_warnings(const Scenario& s, const std::string&
     key = "controller.los_pid.guidance.Delta";
   }
   if (Delta > radius && radius > 0.0)
-    w.push_back(key + " = " + number(Delta) + " m is longer than the path's smallest radius of " +
-                "curvature (" + number(radius) + " m): the LOS vector cuts across the bend, " +
+    w.push_back(key + " = " + short_number(Delta) +
+                " m is longer than the path's smallest radius of " + "curvature (" +
+                short_number(radius) + " m): the LOS vector cuts across the bend, " +
                 "and the vessel follows a wider curve than the path");
   return w;
 }

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "coxswain/core/text.hpp"
 #include "coxswain/experiment/output.hpp"
 #include "coxswain/experiment/path_fit.hpp"
 #include "coxswain/sim/lyapunov_monitor.hpp"
@@ -61,16 +62,10 @@ std::vector<std::pair<std::string, double>> metric_list(const Metrics& m) {
 
 namespace {
 
-std::string format_number(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", x);
-  return b;
-}
-
 /// "<what> = <value> needs h < <limit>; h = <h> s is more than half of that": the step-size
 /// warning for a component whose forward-Euler step is stable only below `limit_h`.
 std::string half_limit_warning(const std::string& what, double h, const std::string& limit) {
-  return "control_period " + format_number(h) + " s is more than half of forward Euler's " +
+  return "control_period " + short_number(h) + " s is more than half of forward Euler's " +
          "stability limit for " + what + " (" + limit +
          "): its discrete response rings, and it is unstable from twice this h; reduce "
          "control_period or the gain";
@@ -88,8 +83,8 @@ std::vector<std::string> step_size_warnings(const Scenario& s, const std::string
   auto path_gain = [&](const std::string& prefix, double k_s) {
     if (k_s * h2 >= 2.0)
       w.push_back(half_limit_warning(
-          prefix + "k_s = " + format_number(k_s) + " 1/s (the path-variable law, eq. (19))", h,
-          "k_s * h < 2; here " + format_number(k_s * h)));
+          prefix + "k_s = " + short_number(k_s) + " 1/s (the path-variable law, eq. (19))", h,
+          "k_s * h < 2; here " + short_number(k_s * h)));
   };
   if (type == "aftc") {
     // The values the controller will use: `auto` gains resolved as the constructor resolves them.
@@ -98,13 +93,13 @@ std::vector<std::string> step_size_warnings(const Scenario& s, const std::string
       if (TrackingDifferentiator3::euler_stable(p.td3, h) &&
           !TrackingDifferentiator3::euler_stable(p.td3, h2))
         w.push_back(half_limit_warning(
-            "controller.aftc.iota1 = " + format_number(p.td3.iota) + " rad/s (the TD of eq. (47))",
-            h, "repeated pole: iota1 * h < 2; here " + format_number(p.td3.iota * h)));
+            "controller.aftc.iota1 = " + short_number(p.td3.iota) + " rad/s (the TD of eq. (47))",
+            h, "repeated pole: iota1 * h < 2; here " + short_number(p.td3.iota * h)));
       if (TrackingDifferentiator2::euler_stable(p.td2, h) &&
           !TrackingDifferentiator2::euler_stable(p.td2, h2))
         w.push_back(half_limit_warning(
-            "controller.aftc.iota2 = " + format_number(p.td2.iota) + " rad/s (the TD of eq. (48))",
-            h, "repeated pole: iota2 * h < 2; here " + format_number(p.td2.iota * h)));
+            "controller.aftc.iota2 = " + short_number(p.td2.iota) + " rad/s (the TD of eq. (48))",
+            h, "repeated pole: iota2 * h < 2; here " + short_number(p.td2.iota * h)));
     }
     const auto aux = [&](const char* axis, double k1, double k0, double eps) {
       const AuxiliaryParams a{k1, p.finite_time_aux ? k0 : 0.0, eps};
@@ -112,22 +107,22 @@ std::vector<std::string> step_size_warnings(const Scenario& s, const std::string
         w.push_back(half_limit_warning(
             std::string("the auxiliary system zeta_") + axis, h,
             std::string("h (k_zeta_") + axis + "1 + 1.5 k_zeta_" + axis + "0 / sqrt(eps_" + axis +
-                ")) < 2; here " + format_number(h * (a.k1 + 1.5 * a.k0 / std::sqrt(a.eps)))));
+                ")) < 2; here " + short_number(h * (a.k1 + 1.5 * a.k0 / std::sqrt(a.eps)))));
     };
     aux("r", p.k_zeta_r1, p.k_zeta_r0, p.eps_r);
     aux("u", p.k_zeta_u1, p.k_zeta_u0, p.eps_u);
     if (p.k_beta * h2 >= 2.0)
-      w.push_back(half_limit_warning("controller.aftc.k_beta = " + format_number(p.k_beta) +
+      w.push_back(half_limit_warning("controller.aftc.k_beta = " + short_number(p.k_beta) +
                                          " 1/s (the sideslip law, eq. (18))",
-                                     h, "k_beta * h < 2; here " + format_number(p.k_beta * h)));
+                                     h, "k_beta * h < 2; here " + short_number(p.k_beta * h)));
     path_gain("controller.aftc.", p.k_s);
   } else if (type == "annc") {
     const AnncParams& p = s.controller.annc;
     if (p.adaptive_sideslip && p.k_beta * p.sigma_beta * h2 >= 2.0)
       w.push_back(half_limit_warning(
-          "controller.annc.k_beta * sigma_beta = " + format_number(p.k_beta * p.sigma_beta) +
+          "controller.annc.k_beta * sigma_beta = " + short_number(p.k_beta * p.sigma_beta) +
               " 1/s (the sideslip law)",
-          h, "k_beta sigma_beta h < 2; here " + format_number(p.k_beta * p.sigma_beta * h)));
+          h, "k_beta sigma_beta h < 2; here " + short_number(p.k_beta * p.sigma_beta * h)));
     path_gain("controller.annc.", p.k_s);
   }
   if (type == "los-pid")
@@ -179,8 +174,8 @@ RunArtifacts run_scenario(const Scenario& s, const std::string& controller_type,
     if (bytes > kMaxInMemoryRecordBytes)
       throw ScenarioError(
           {{s.file, 0, 0, "output.record_every",
-            "the in-memory record of this run would take " + format_number(bytes / 1e9) +
-                " GB (at most " + format_number(kMaxInMemoryRecordBytes / 1e9) +
+            "the in-memory record of this run would take " + short_number(bytes / 1e9) +
+                " GB (at most " + short_number(kMaxInMemoryRecordBytes / 1e9) +
                 " GB): record fewer periods (a larger output.record_every) or stream the record "
                 "to disk (output.stream: true with --out)"}});
   }

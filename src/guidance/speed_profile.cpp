@@ -6,17 +6,9 @@
 #include <string>
 
 #include "coxswain/core/math.hpp"
+#include "coxswain/core/text.hpp"
 
 namespace coxswain {
-namespace {
-
-std::string num(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", x);
-  return b;
-}
-
-}  // namespace
 
 SpeedProfile::SpeedProfile(const Path& path, const Route& route, double u_d, const SpeedParams& p,
                            const VesselParams& nominal, const ActuatorLimits& limits,
@@ -87,13 +79,13 @@ SpeedProfile::SpeedProfile(const Path& path, const Route& route, double u_d, con
   }
   const double thrust_up = limits.tau_u_max - nominal.d11 * top;
   if (!(thrust_up > 0.0))
-    throw std::invalid_argument("a desired speed of " + num(top) +
+    throw std::invalid_argument("a desired speed of " + short_number(top) +
                                 " m/s is beyond what tau_u_max holds against the nominal "
                                 "damping (tau_u_max / d11 = " +
-                                num(limits.tau_u_max / nominal.d11) + " m/s)");
+                                short_number(limits.tau_u_max / nominal.d11) + " m/s)");
   const double thrust_down = nominal.d11 * low - limits.tau_u_min;
   if (!(thrust_down > 0.0))
-    throw std::invalid_argument("tau_u_min leaves no braking at " + num(low) +
+    throw std::invalid_argument("tau_u_min leaves no braking at " + short_number(low) +
                                 " m/s: the speed profile cannot slow down");
   a_up_ = p.accel_fraction * thrust_up / nominal.m11;
   a_down_ = p.accel_fraction * thrust_down / nominal.m11;
