@@ -2,7 +2,7 @@ name: harbour-current
 description: >-
   The guidance comparison on a waypoint mission (docs/guidance.md, "Comparison"), the harbour
   mission of missions/harbour.yaml at 1 m/s on every leg, in the constant current of
-  straight-current.yaml: 0.3 m/s towards 030, at 30 degrees to the first leg (north) and at other
+  straight-current.yaml, 0.3 m/s towards 030, at 30 degrees to the first leg (north) and at other
   angles to the later ones. Choose the law and the reference with --set
   controller.los_pid.guidance.law=... and controller.los_pid.guidance.reference=...
 duration: 320

@@ -1,7 +1,7 @@
 name: straight-current
 description: >-
   The guidance comparison on a straight line (docs/guidance.md, "Comparison") in the current
-  issue 12 asks for: a north-going line, the vessel 5 m off it, and a constant irrotational
+  issue 12 asks for, a north-going line, the vessel 5 m off it, and a constant irrotational
   current of 0.3 m/s flowing at 30 degrees to the path (towards 030, docs/model.md "Currents"),
   so 0.15 m/s across it. Choose the law with --set controller.los_pid.guidance.law=...
 duration: 300
