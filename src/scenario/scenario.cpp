@@ -408,12 +408,46 @@ void read_path(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
   r.finish();
 }
 
+/// A signal {constant, terms}; with `input`, an open-loop input, which also takes
+/// steps: [[t, delta], ...] (control/open_loop.hpp).
 void read_signal(const YAML::Node& n, const std::string& path, DisturbanceSignal& sig,
-                 ReadContext& ctx) {
+                 ReadContext& ctx, ScheduledInput* input = nullptr) {
   MapReader r(n, path, ctx);
   if (!r.valid() || !n.IsDefined() || n.IsNull()) return;
   sig = DisturbanceSignal{};
   r.number("constant", sig.constant, Range::any(), "N or N m", "constant part");
+  if (input) {
+    input->step_count = 0;
+    const YAML::Node steps = r.node("steps");
+    if (!r.refuse_empty("steps", "a list of [t, delta]") && steps.IsDefined()) {
+      if (!steps.IsSequence())
+        ctx.error(steps, path + ".steps",
+                  "found " + detail::describe_node(steps) + ", expected a list of [t, delta]");
+      for (std::size_t i = 0; steps.IsSequence() && i < steps.size(); ++i) {
+        const std::string kp = path + ".steps." + std::to_string(i);
+        const YAML::Node st = steps[i];
+        double tv[2] = {0.0, 0.0};
+        if (!st.IsSequence() || st.size() != 2) {
+          ctx.error(st, kp,
+                    "found " + detail::describe_node(st) +
+                        ", expected [t, delta]: the time (s, >= 0) and the jump of the input");
+          continue;
+        }
+        if (!detail::scalar_number(st[0], kp + ".0", ctx, tv[0]) ||
+            !detail::scalar_number(st[1], kp + ".1", ctx, tv[1]))
+          continue;
+        if (tv[0] < 0.0) {
+          ctx.error(st[0], kp + ".0", "found a step time < 0, expected a time >= 0 (s)");
+          continue;
+        }
+        if (input->step_count == ScheduledInput::kMaxSteps) {
+          ctx.error(st, kp, "too many steps: at most " + std::to_string(ScheduledInput::kMaxSteps));
+          break;
+        }
+        input->steps[input->step_count++] = {tv[0], tv[1]};
+      }
+    }
+  }
   const YAML::Node terms = r.node("terms");
   if (!r.refuse_empty("terms", "a list of {amplitude, omega, phase}") && terms.IsDefined()) {
     if (!terms.IsSequence()) {
@@ -559,10 +593,31 @@ void read_aftc_guidance(MapReader& a, ReadContext& ctx, AftcParams& p) {
               "eq. (47) and the term psi_dc'' of eq. (49) cannot follow");
 }
 
+/// controller.open_loop: tau_u, tau_r, or (twin propellers) n1, n2, each a scheduled input.
+void read_open_loop(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
+  MapReader r(n, "controller.open_loop", ctx);
+  OpenLoopParams& p = s.controller.open_loop;
+  const bool tau = r.has("tau_u") || r.has("tau_r"), speeds = r.has("n1") || r.has("n2");
+  if (tau && speeds)
+    ctx.error(n, "controller.open_loop",
+              "give the forces (tau_u, tau_r) or the shaft speeds (n1, n2), not both");
+  if (speeds && !s.truth.otter)
+    ctx.error(r.key_node(r.has("n1") ? "n1" : "n2"), r.key_path(r.has("n1") ? "n1" : "n2"),
+              "shaft speeds need a vessel with twin propellers (the otter preset); this vessel "
+              "takes tau_u, tau_r");
+  if (speeds) p.propellers = true;
+  const std::pair<const char*, ScheduledInput*> inputs[] = {
+      {"tau_u", &p.tau_u}, {"tau_r", &p.tau_r}, {"n1", &p.n1}, {"n2", &p.n2}};
+  for (const auto& [key, input] : inputs)
+    if (!r.refuse_empty(key, "a map {constant, steps, terms}"))
+      read_signal(r.node(key), r.key_path(key), input->smooth, ctx, input);
+  r.finish();
+}
+
 void read_controller(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
   MapReader r(n, "controller", ctx);
   std::string type = s.controller.type;
-  r.choice("type", type, {"aftc", "annc", "los-pid"}, "controller type");
+  r.choice("type", type, {"aftc", "annc", "los-pid", "open-loop"}, "controller type");
   s.controller.type = type;
   r.number("u_d", s.controller.u_d, Range::positive(), "m/s", "desired surge speed");
   {
@@ -584,6 +639,7 @@ void read_controller(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
     read_guidance(g, s.controller.los_pid.guidance, s.path);
     ParamsReader<LosPidParams>::read(a, s.controller.los_pid);
   }
+  read_open_loop(r.node("open_loop"), s, ctx);
   r.finish();
 }
 
@@ -813,12 +869,15 @@ std::unique_ptr<Controller> make_controller(const Scenario& s, const std::string
     if (type == "aftc") return std::make_unique<AftcController>(ctx, s.controller.aftc);
     if (type == "annc") return std::make_unique<AnncController>(ctx, s.controller.annc);
     if (type == "los-pid") return std::make_unique<LosPidController>(ctx, s.controller.los_pid);
+    if (type == "open-loop")
+      return std::make_unique<OpenLoopController>(ctx, s.controller.open_loop);
   } catch (const std::invalid_argument& e) {
-    const std::string section = type == "los-pid" ? "los_pid" : type;
+    const std::string section =
+        type == "los-pid" ? "los_pid" : (type == "open-loop" ? "open_loop" : type);
     throw ScenarioError({{s.file, 0, 0, "controller." + section, e.what()}});
   }
   throw ScenarioError({{s.file, 0, 0, "controller.type",
-                        "found '" + type + "', expected one of: aftc, annc, los-pid"}});
+                        "found '" + type + "', expected one of: aftc, annc, los-pid, open-loop"}});
 }
 
 }  // namespace coxswain

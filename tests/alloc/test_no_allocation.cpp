@@ -108,7 +108,8 @@ TEST(NoAllocationCounter, CountsAllocations) {  // the counter itself works
   EXPECT_EQ(g_allocations.load() - before, 1);
 }
 
-INSTANTIATE_TEST_SUITE_P(Controllers, NoAllocation, ::testing::Values("aftc", "annc", "los-pid"),
+INSTANTIATE_TEST_SUITE_P(Controllers, NoAllocation,
+                         ::testing::Values("aftc", "annc", "los-pid", "open-loop"),
                          [](const auto& info) {
                            std::string n = info.param;
                            std::replace(n.begin(), n.end(), '-', '_');

@@ -9,6 +9,7 @@
 #include "coxswain/control/aftc.hpp"
 #include "coxswain/control/annc.hpp"
 #include "coxswain/control/los_pid.hpp"
+#include "coxswain/control/open_loop.hpp"
 #include "coxswain/core/params.hpp"
 #include "coxswain/path/mission.hpp"
 #include "coxswain/path/path.hpp"
@@ -18,12 +19,13 @@
 namespace coxswain {
 
 struct ControllerSpec {
-  std::string type = "aftc";  // aftc | annc | los-pid
+  std::string type = "aftc";  // aftc | annc | los-pid | open-loop
   double u_d = 1.0;           // desired surge speed (m/s); of the legs without their own speed
   SpeedParams speed;          // controller.speed: corner slow-down, ramps (docs/paths.md)
   AftcParams aftc;
   AnncParams annc;
   LosPidParams los_pid;
+  OpenLoopParams open_loop;  // controller.open_loop: the scheduled input (control/open_loop.hpp)
 };
 
 struct OutputSpec {

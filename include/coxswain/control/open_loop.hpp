@@ -1,0 +1,53 @@
+#pragma once
+// controller.type: open-loop. No feedback: a scheduled input, for system identification and for
+// comparing the plant itself with other simulators (issue 11, item 6). Each input is
+//   u(t) = constant + sum_i delta_i H(t - t_i) + sum_k a_k sin(omega_k t + phase_k)
+// (H the unit step), evaluated at the period's start and held over the period as every
+// controller's command is. For a vessel with twin propellers (the Otter) the schedule may give
+// the shaft speeds n1, n2 (rad/s) instead: the command is then the wrench of their thrusts
+// T = k n|n|, which the closed loop's allocation turns back into those speeds (to rounding).
+// The guidance outputs (x_e, y_e, theta) are those of the nearest path point, for the record and
+// the metrics only.
+#include <array>
+#include <cstddef>
+
+#include "coxswain/control/controller.hpp"
+#include "coxswain/environment/disturbance.hpp"
+
+namespace coxswain {
+
+struct ScheduledInput {
+  static constexpr std::size_t kMaxSteps = 16;
+  DisturbanceSignal smooth;                              // constant plus sinusoids
+  std::array<std::array<double, 2>, kMaxSteps> steps{};  // (t_i, delta_i)
+  std::size_t step_count = 0;
+
+  double operator()(double t) const {
+    double u = smooth(t);
+    for (std::size_t i = 0; i < step_count; ++i)
+      if (t >= steps[i][0]) u += steps[i][1];
+    return u;
+  }
+};
+
+struct OpenLoopParams {
+  ScheduledInput tau_u, tau_r;  // N, N m
+  ScheduledInput n1, n2;        // rad/s, left and right shaft speeds (propellers = true)
+  bool propellers = false;      // the schedule gives shaft speeds, not (tau_u, tau_r)
+};
+
+class OpenLoopController final : public Controller {
+ public:
+  /// Throws std::invalid_argument when the schedule gives shaft speeds to a vessel without
+  /// twin propellers.
+  OpenLoopController(ControllerContext ctx, OpenLoopParams params);
+  const char* type() const override { return "open-loop"; }
+  void reset(const Measurement& m) override;
+  Wrench update(const Measurement& m) override;
+
+ private:
+  void locate(const Measurement& m, bool first);
+  OpenLoopParams params_;
+};
+
+}  // namespace coxswain
