@@ -1,8 +1,7 @@
 # AFTC for CyberShip II (the full model of Skjetne, Smogeli & Fossen 2004) on a circle, from the
 # gains the robust profile derives for it (the `auto` values, summary.json aftc_resolved) as the
 # start (docs/tune.md, docs/tuning.md). 16 draws of the start, the model deviation and the
-# disturbance for the tuner, 16 held out. The 3-DOF plant has no current yet: a body-frame
-# disturbance stands in for one.
+# current (speed 0-0.08 m/s, any direction) for the tuner, 16 held out.
 #   coxswain tune examples/tune/cybership2-circle.tune.yaml --out out/tune-cs2
 name: cybership2-circle
 seed: 7
@@ -14,8 +13,8 @@ scenarios:
     vary:
       initial_state.y: {uniform: [-4, 0]}
       vessel.deviation.k_r: {uniform: [-0.2, 0.2]}
-      environment.disturbance.u.constant: {uniform: [-0.2, 0.2]}
-      environment.disturbance.v.constant: {uniform: [-0.1, 0.1]}
+      environment.current.speed: {uniform: [0, 0.08]}
+      environment.current.direction_deg: {uniform: [0, 360]}
 parameters:
   - {key: controller.aftc.Delta, min: 0.5, max: 20, scale: log, start: 3.1374999999999997}
   - {key: controller.aftc.k_psi, min: 0.05, max: 10, scale: log, start: 0.38247011952191245}
