@@ -273,3 +273,25 @@ TEST(OtterClosedLoop, RecordColumnsAreUniqueWithEverySectionOn) {
   EXPECT_EQ(unique.count("x_meas"), 1u);
   EXPECT_EQ(cols.back(), c->signal_names().back() + "_max");
 }
+
+TEST(OtterClosedLoop, SaturationIsTheCommandOutsideTheAchievableSetNotThePropellerLag) {
+  // Cruising on the line at 1.5 m/s (about half of full thrust) the command lies inside the
+  // achievable set, while the lagging propeller thrust differs from it in every period: the
+  // saturated fractions count only commands the set clips. A command far beyond full thrust
+  // (u_d = 5 m/s: the Otter's top speed is about 3 m/s, 6 knots) is clipped in most periods.
+  const auto run = [](const std::string& u_d) {
+    Scenario s = default_scenario({"vessel.preset=otter", "controller.type=los-pid",
+                                   "controller.u_d=" + u_d, "initial_state.u=1.5",
+                                   "duration=60"});
+    auto c = make_controller(s);
+    return simulate(s.loop, s.truth, s.initial, *c, nullptr);
+  };
+  const RunResult cruise = run("1.5");
+  ASSERT_EQ(cruise.status, RunStatus::ok) << cruise.reason;
+  EXPECT_EQ(cruise.metrics.saturated_fraction_tail_tau_u, 0.0);
+  EXPECT_EQ(cruise.metrics.saturated_fraction_tail_tau_r, 0.0);
+  EXPECT_LT(cruise.metrics.saturated_fraction_tau_u, 0.05);
+  const RunResult flat_out = run("5");
+  ASSERT_EQ(flat_out.status, RunStatus::ok) << flat_out.reason;
+  EXPECT_GT(flat_out.metrics.saturated_fraction_tail_tau_u, 0.9);
+}

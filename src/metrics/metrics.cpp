@@ -12,7 +12,7 @@ bool reverses(double before, double now, double step) {
 }  // namespace
 
 void MetricsAccumulator::add(double t, double x_e, double y_e, const Wrench& cmd,
-                             const Wrench& applied) {
+                             const Wrench& applied, const Wrench& limited) {
   const double ax = std::abs(x_e), ay = std::abs(y_e);
   if (samples_ == 0) y0_sign_ = (y_e > 0.0) - (y_e < 0.0);
   m_.iea_xe += ax * h_;
@@ -26,7 +26,7 @@ void MetricsAccumulator::add(double t, double x_e, double y_e, const Wrench& cmd
   if (ax >= cfg_.settling_band) last_out_xe_ = t;
   if (ay >= cfg_.settling_band) last_out_ye_ = t;
   if (y0_sign_ != 0.0) m_.overshoot_ye = std::max(m_.overshoot_ye, -y0_sign_ * y_e);
-  const bool sat_u = cmd.tau_u != applied.tau_u, sat_r = cmd.tau_r != applied.tau_r;
+  const bool sat_u = cmd.tau_u != limited.tau_u, sat_r = cmd.tau_r != limited.tau_r;
   if (t >= cfg_.tail_start) {
     ++tail_samples_;
     tail_sq_ += y_e * y_e;

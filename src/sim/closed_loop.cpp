@@ -155,16 +155,23 @@ bool ClosedLoop::step() {
   const double t = k_ * cfg_.control_period;  // exact multiples: no drift over long runs
   const Measurement meas = sensors_.measure(k_, t, s);
   const Wrench cmd = controller_.update(meas);
-  Wrench applied;
+  Wrench applied, limited;
   if (truth_.otter) {
     // Allocation to shaft speeds (yaw priority); what acts now is the thrust of the actual,
-    // lagging shaft speeds.
+    // lagging shaft speeds. Saturation is the command's distance from the achievable set, not
+    // from the lagging thrust (which differs from any command in a transient).
     allocate_twin(thrusters_, cmd, n_cmd_);
     double thrust[2];
     otter_thrust(*truth_.otter, otter_.n, thrust);
     applied = twin_wrench(thrusters_, thrust);
+    limited = twin_achievable(thrusters_, cmd);
+    const auto inside = [](double c, double a) {
+      return std::abs(c - a) <= 1e-9 * (1.0 + std::abs(c));
+    };
+    if (inside(cmd.tau_u, limited.tau_u)) limited.tau_u = cmd.tau_u;  // the set's identity, to
+    if (inside(cmd.tau_r, limited.tau_r)) limited.tau_r = cmd.tau_r;  // rounding (thrusters.hpp)
   } else {
-    applied = saturate(cmd, truth_.limits);  // eq. (6)
+    applied = limited = saturate(cmd, truth_.limits);  // eq. (6)
   }
   const GuidanceOutput& g = controller_.guidance();
   // A controller whose guidance ran away (e.g. a path-variable gain beyond forward Euler's limit
@@ -187,7 +194,7 @@ bool ClosedLoop::step() {
     x_e = truth_frame.x_e;
     y_e = truth_frame.y_e;
   }
-  metrics_.add(t, x_e, y_e, cmd, applied);
+  metrics_.add(t, x_e, y_e, cmd, applied, limited);
   if (progress_) progress_->add(t, s.x, s.y);
   if (controller_.fault()) [[unlikely]] {
     if (result_.fault_periods == 0) result_.first_fault_t = t;

@@ -55,7 +55,15 @@ class MetricsAccumulator {
         h_(h),
         chatter_step_u_(kChatterStepFraction * (limits.tau_u_max - limits.tau_u_min)),
         chatter_step_r_(kChatterStepFraction * (limits.tau_r_max - limits.tau_r_min)) {}
-  void add(double t, double x_e, double y_e, const Wrench& cmd, const Wrench& applied);
+  /// One period: the errors, the command and the input that acted. A period counts as saturated
+  /// where `cmd` differs from `limited`, the command brought into the limits (eq. 6's box, or a
+  /// thruster vessel's achievable set); the 5-argument form takes limited = applied, true for
+  /// the 3-DOF plant, where the input acts unchanged once clamped.
+  void add(double t, double x_e, double y_e, const Wrench& cmd, const Wrench& applied) {
+    add(t, x_e, y_e, cmd, applied, applied);
+  }
+  void add(double t, double x_e, double y_e, const Wrench& cmd, const Wrench& applied,
+           const Wrench& limited);
   /// Finishes the tail and saturation statistics.
   Metrics result() const;
 
