@@ -281,8 +281,7 @@ TEST(OtterClosedLoop, SaturationIsTheCommandOutsideTheAchievableSetNotThePropell
   // (u_d = 5 m/s: the Otter's top speed is about 3 m/s, 6 knots) is clipped in most periods.
   const auto run = [](const std::string& u_d) {
     Scenario s = default_scenario({"vessel.preset=otter", "controller.type=los-pid",
-                                   "controller.u_d=" + u_d, "initial_state.u=1.5",
-                                   "duration=60"});
+                                   "controller.u_d=" + u_d, "initial_state.u=1.5", "duration=60"});
     auto c = make_controller(s);
     return simulate(s.loop, s.truth, s.initial, *c, nullptr);
   };
