@@ -22,12 +22,6 @@ constexpr double kTSway = 1.0, kTYaw = 1.0;  // s, time constants the damping is
 constexpr double kUMax = 6.0 * 0.5144;       // m/s, 6 knots at full thrust
 constexpr double kBollardForward = 24.4, kBollardReverse = 13.6;  // kgf, both propellers
 
-void cross(const double a[3], const double b[3], double out[3]) {
-  out[0] = a[1] * b[2] - a[2] * b[1];
-  out[1] = a[2] * b[0] - a[0] * b[2];
-  out[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 /// -S(a)^2 = |a|^2 I - a a^T (Fossen 2021, ch. 3: the parallel-axis term).
 void minus_s_squared(const double a[3], double scale, double out[3][3]) {
   const double aa = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
@@ -72,6 +66,25 @@ bool invert_spd(const double A[6][6], double inv[6][6]) {
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j < 6; ++j) inv[i][j] = a[i][j + 6];
   return true;
+}
+
+/// The station x_i = -L/2 + i L/strips of the cross-flow sum, as PVS's crossFlowDrag places it.
+double station(const OtterModel& m, int i) {
+  return -0.5 * m.length + i * (m.length / m.strips);
+}
+
+/// station_moments[k][p] = sum_{i >= k} x_i^p - sum_{i < k} x_i^p (OtterModel).
+void fill_station_moments(OtterModel& m) {
+  const int n = m.strips + 1;
+  m.station_x0 = -0.5 * m.length;
+  m.station_dx = m.length / m.strips;
+  m.station_inv_dx = m.strips / m.length;
+  for (int k = 0; k <= n; ++k)
+    for (int p = 0; p < 4; ++p) {
+      double d = 0.0;
+      for (int i = 0; i < n; ++i) d += (i >= k ? 1.0 : -1.0) * std::pow(station(m, i), p);
+      m.station_moments[k][p] = d;
+    }
 }
 
 }  // namespace
@@ -160,6 +173,9 @@ OtterModel make_otter_model(const OtterParams& p) {
 
   // Cross-flow drag of one strip: 1/2 rho T C_d(B/2T) dx (PVS crossFlowDrag, 20 strips).
   m.crossflow = 0.5 * kRhoCrossflow * T * hoerner(kPontoonBeam, T) * (kLength / m.strips);
+  if (m.strips < 1 || m.strips > OtterModel::kMaxStrips)
+    throw std::logic_error("otter: the station table holds at most kMaxStrips strips");
+  fill_station_moments(m);
 
   m.n_max = std::sqrt(0.5 * kBollardForward * g / m.k_pos);
   m.n_min = -std::sqrt(0.5 * kBollardReverse * g / m.k_neg);
@@ -167,119 +183,216 @@ OtterModel make_otter_model(const OtterParams& p) {
   return m;
 }
 
-void otter_thrust(const OtterModel& m, const double n[2], double thrust[2]) {
+namespace {
+
+/// otter_thrust() for the derivative: the public function may be interposed in a shared library
+/// (-fPIC), so the compiler would not inline it there.
+inline void thrust_of(const OtterModel& m, const double n[2], double thrust[2]) {
   for (int i = 0; i < 2; ++i) {
     const double ni = std::clamp(n[i], m.n_min, m.n_max);
     thrust[i] = (ni > 0.0 ? m.k_pos : m.k_neg) * ni * std::abs(ni);
   }
 }
 
-AttitudeTrig attitude_trig(const OtterState& s) {
-  return {std::cos(s.eta[3]), std::sin(s.eta[3]), std::cos(s.eta[4]),
-          std::sin(s.eta[4]), std::cos(s.eta[5]), std::sin(s.eta[5])};
+}  // namespace
+
+void otter_thrust(const OtterModel& m, const double n[2], double thrust[2]) {
+  thrust_of(m, n, thrust);
 }
 
-void otter_derivative(const OtterModel& m, const OtterState& s, const AttitudeTrig& tr,
-                      const double n_cmd[2], double current_north, double current_east,
-                      const BodyForce& b, OtterState& ds) {
+namespace {
+
+/// cos a and sin a. For |a| <= 0.25 rad (the roll and pitch of an upright craft) by their Taylor
+/// series to a^12 and a^13, whose first omitted terms (a^14/14!, a^15/15!) lie below 5e-20:
+/// the library's value to rounding, at a quarter of its cost; otherwise the library's.
+void cos_sin_small(double a, double& c, double& s) {
+  if (std::abs(a) <= 0.25) {
+    // 1/(2k)! and 1/(2k+1)!, k = 0..6, by Horner's rule in a^2
+    static constexpr double kc[] = {1.0,           -1.0 / 2.0,       1.0 / 24.0,       -1.0 / 720.0,
+                                    1.0 / 40320.0, -1.0 / 3628800.0, 1.0 / 479001600.0};
+    static constexpr double ks[] = {1.0,
+                                    -1.0 / 6.0,
+                                    1.0 / 120.0,
+                                    -1.0 / 5040.0,
+                                    1.0 / 362880.0,
+                                    -1.0 / 39916800.0,
+                                    1.0 / 6227020800.0};
+    const double a2 = a * a;
+    c = kc[6];
+    s = ks[6];
+    for (int k = 5; k >= 0; --k) {
+      c = kc[k] + a2 * c;
+      s = ks[k] + a2 * s;
+    }
+    s *= a;
+  } else {
+    c = std::cos(a);
+    s = std::sin(a);
+  }
+}
+
+}  // namespace
+
+AttitudeTrig attitude_trig(const OtterState& s) {
+  AttitudeTrig t;
+  cos_sin_small(s.eta[3], t.cphi, t.sphi);
+  cos_sin_small(s.eta[4], t.cth, t.sth);
+  t.cpsi = std::cos(s.eta[5]);
+  t.spsi = std::sin(s.eta[5]);
+  return t;
+}
+
+namespace {
+
+/// The cross-flow drag of the strips in closed form (Yh, Nh) = -c sum_i (1, x_i) |v + x_i r|
+/// (v + x_i r), the sum PVS's crossFlowDrag forms strip by strip. Each term is +-(v + x_i r)^2,
+/// the sign that of v + x_i r, which is monotone in i: the stations split at one index k, and the
+/// sum is v^2 D_0 + 2 v r D_1 + r^2 D_2 (x-weighted: D_1, D_2, D_3) with D_p the signed moment
+/// sums of the stations on either side of k (station_moments). k is found as the reference loop
+/// would classify the stations (the sign of v + x_i r, computed alike), so only the rounding
+/// differs from the loop (OtterDerivative.EqualsTheStraightforwardEvaluation).
+inline void crossflow_drag(const OtterModel& m, double v, double r, double& Yh, double& Nh) {
+  const int n = m.strips + 1;
+  const double x0 = m.station_x0, dx = m.station_dx;
+  // side(i): station i is on the k-or-later side (v + x_i r > 0 when r >= 0, <= 0 when r < 0).
+  const bool rising = r >= 0.0;
+  auto later = [&](int i) { return (v + (x0 + i * dx) * r > 0.0) == rising; };
+  int k;
+  if (r != 0.0) {
+    const double est = (-v / r - x0) * m.station_inv_dx;          // the zero crossing, in stations
+    k = est >= 0.0 ? (est <= n ? static_cast<int>(est) : n) : 0;  // NaN: 0
+  } else {
+    k = v > 0.0 ? 0 : n;
+  }
+  while (k > 0 && later(k - 1)) --k;
+  while (k < n && !later(k)) ++k;
+  const double* D = m.station_moments[k];
+  const double c = rising ? -m.crossflow : m.crossflow;
+  const double vv = v * v, vr2 = 2.0 * v * r, rr = r * r;
+  Yh = c * (vv * D[0] + vr2 * D[1] + rr * D[2]);
+  Nh = c * (vv * D[1] + vr2 * D[2] + rr * D[3]);
+}
+
+/// otter_derivative() for commands n_c already clamped to the limits and inv_Tn = 1 / T_n: what
+/// stays the same for the four stages of a step is computed once by otter_rk4_step().
+/// State and Rates: OtterState, or the Stage of an RK4 step below (no zero initialisation).
+template <class State, class Rates>
+inline void derivative(const OtterModel& m, double inv_Tn, const State& s, const AttitudeTrig& tr,
+                       const double n_c[2], double current_north, double current_east,
+                       const BodyForce& b, Rates& ds) {
+  // The craft is symmetric about its centreline plane: rg, rp have no y component and Ig no
+  // xy, yz products (make_otter_model), so M and its inverse split into the longitudinal
+  // block (u, w, q) and the lateral one (v, p, r), and the cross products below are written
+  // with those zeros left out.
   const double* nu = s.nu;
   // Current in BODY (irrotational, constant in NED), relative velocity and the acceleration of
   // the current's body components as the craft turns (PVS: Dnu_c = [r v_c, -r u_c, 0, ...]).
   const double u_c = current_north * tr.cpsi + current_east * tr.spsi;
   const double v_c = -current_north * tr.spsi + current_east * tr.cpsi;
-  const double nr[6] = {nu[0] - u_c, nu[1] - v_c, nu[2], nu[3], nu[4], nu[5]};
-  const double* w = nu + 3;  // angular velocity, the same relative and absolute
+  const double ur = nu[0] - u_c, vr = nu[1] - v_c, wr = nu[2];
+  const double p = nu[3], q = nu[4], r = nu[5];  // angular velocity, relative and absolute
+  const double xg = m.rg[0], zg = m.rg[2], mt = m.m_total;
 
-  // C_RB(nu_r) nu_r, the parametrisation independent of the linear velocity (PVS: CRB_CG =
-  // [m S(w), 0; 0, -S(Ig w)] moved to the CO by H(rg)): force m w x (v + w x rg), moment
-  // rg x force + w x (Ig w).
-  double wxrg[3], vcg[3], f_rb[3], m_rb[3], Igw[3], wIgw[3];
-  cross(w, m.rg, wxrg);
-  for (int i = 0; i < 3; ++i) vcg[i] = nr[i] + wxrg[i];
-  cross(w, vcg, f_rb);
-  for (int i = 0; i < 3; ++i) f_rb[i] *= m.m_total;
-  for (int i = 0; i < 3; ++i) Igw[i] = m.Ig[i][0] * w[0] + m.Ig[i][1] * w[1] + m.Ig[i][2] * w[2];
-  cross(m.rg, f_rb, m_rb);
-  cross(w, Igw, wIgw);
-  for (int i = 0; i < 3; ++i) m_rb[i] += wIgw[i];
-  // C_A(nu_r) nu_r of a diagonal M_A (m2c, Fossen 2021 ch. 6): with p1 = M_A11 nu_r1,
-  // p2 = M_A22 w: [w x p1; nu_r1 x p1 + w x p2].
-  const double p1[3] = {m.MA[0] * nr[0], m.MA[1] * nr[1], m.MA[2] * nr[2]};
-  const double p2[3] = {m.MA[3] * w[0], m.MA[4] * w[1], m.MA[5] * w[2]};
-  double f_a[3], m_a1[3], m_a2[3];
-  cross(w, p1, f_a);
-  cross(nr, p1, m_a1);
-  cross(w, p2, m_a2);
+  // Coriolis and centripetal forces C_RB(nu_r) nu_r + C_A(nu_r) nu_r. C_RB as PVS forms it
+  // (CRB_CG = [m S(w), 0; 0, -S(Ig w)] moved to the CO by H(rg)): force f = w x m (v + w x rg),
+  // moment rg x f + w x (Ig w). C_A of a diagonal M_A (m2c, Fossen 2021, ch. 6) with
+  // a = M_A11 nu_r1, b = M_A22 w: force w x a, moment nu_r1 x a + w x b. The two w x terms of
+  // the moment are summed before the cross product (w x Ig w + w x b = w x (Ig w + b)).
+  const double g0 = mt * (ur + q * zg), g1 = mt * (vr + r * xg - p * zg), g2 = mt * (wr - q * xg);
+  const double f0 = q * g2 - r * g1, f1 = r * g0 - p * g2, f2 = p * g1 - q * g0;  // C_RB force
+  const double a0 = m.MA[0] * ur, a1 = m.MA[1] * vr, a2 = m.MA[2] * wr;
+  const double h0 = m.Ig[0][0] * p + m.Ig[0][2] * r + m.MA[3] * p;  // Ig w + b
+  const double h1 = (m.Ig[1][1] + m.MA[4]) * q;
+  const double h2 = m.Ig[2][0] * p + m.Ig[2][2] * r + m.MA[5] * r;
+  const double fc0 = f0 + (q * a2 - r * a1), fc1 = f1 + (r * a0 - p * a2),
+               fc2 = f2 + (p * a1 - q * a0);                              // C_RB + C_A force
+  const double mc0 = -zg * f1 + (q * h2 - r * h1) + (vr * a2 - wr * a1);  // and moment
+  const double mc1 = zg * f0 - xg * f2 + (r * h0 - p * h2) + (wr * a0 - ur * a2);
+  const double mc2 = xg * f1 + (p * h1 - q * h0) + (ur * a1 - vr * a0);
 
   // Propellers: T = k n|n| of the actual shaft speeds; surge force and yaw moment.
   double thrust[2];
-  otter_thrust(m, s.n, thrust);
+  thrust_of(m, s.n, thrust);
   const double l1 = -m.lever, l2 = m.lever;
 
-  // Cross-flow drag by strip theory (PVS crossFlowDrag): stations x = -L/2 ... L/2.
-  double Yh = 0.0, Nh = 0.0;
-  const double dx = m.length / m.strips;
-  for (int i = 0; i <= m.strips; ++i) {
-    const double x = -0.5 * m.length + i * dx;
-    const double vx = nr[1] + x * nr[5];
-    const double ucf = std::abs(vx) * vx;
-    Yh -= m.crossflow * ucf;
-    Nh -= m.crossflow * x * ucf;
-  }
+  double Yh, Nh;
+  crossflow_drag(m, vr, r, Yh, Nh);
 
   // Restoring forces G eta of the pontoons, G = H(r_cf)^T diag(0, 0, G33, G44, G55, 0) H(r_cf)
   // with the centre of flotation at x = lcf: heave and pitch coupled through lcf.
   const double heave = m.G33 * (s.eta[2] - m.lcf * s.eta[4]);
-  const double Geta[6] = {0.0, 0.0, heave, m.G44 * s.eta[3], m.G55 * s.eta[4] - m.lcf * heave, 0.0};
-  // Payload weight as an external force in BODY (PVS g_0): R^T [0, 0, mp g] and its moment.
+  const double pitch = m.G55 * s.eta[4] - m.lcf * heave;
+  // Payload weight as an external force in BODY (PVS g_0): R^T [0, 0, mp g] and its moment
+  // rp x f_p (rp = (xp, 0, zp)).
   const double wp = m.params.payload_mass * m.gravity;
-  const double f_p[3] = {-tr.sth * wp, tr.cth * tr.sphi * wp, tr.cth * tr.cphi * wp};
-  double m_p[3];
-  cross(m.rp, f_p, m_p);
+  const double fp0 = -tr.sth * wp, fp1 = tr.cth * tr.sphi * wp, fp2 = tr.cth * tr.cphi * wp;
+  const double xp = m.rp[0], zp = m.rp[2];
 
   // Linear damping on the relative velocity plus the quadratic yaw term N_r 10 |r| r.
+  const double* D = m.D;
   double sum[6];
-  for (int i = 0; i < 6; ++i) sum[i] = -m.D[i] * nr[i] - Geta[i];
-  sum[5] -= m.yaw_quadratic * m.D[5] * std::abs(nr[5]) * nr[5];
-  sum[0] += thrust[0] + thrust[1] - f_rb[0] - f_a[0] + f_p[0] + b.u;
-  sum[1] += Yh - f_rb[1] - f_a[1] + f_p[1] + b.v;
-  sum[2] += -f_rb[2] - f_a[2] + f_p[2];
-  sum[3] += -m_rb[0] - m_a1[0] - m_a2[0] + m_p[0];
-  sum[4] += -m_rb[1] - m_a1[1] - m_a2[1] + m_p[1];
-  sum[5] += -l1 * thrust[0] - l2 * thrust[1] + Nh - m_rb[2] - m_a1[2] - m_a2[2] + m_p[2] + b.r;
+  sum[0] = -D[0] * ur + thrust[0] + thrust[1] - fc0 + fp0 + b.u;
+  sum[1] = -D[1] * vr + Yh - fc1 + fp1 + b.v;
+  sum[2] = -D[2] * wr - heave - fc2 + fp2;
+  sum[3] = -D[3] * p - m.G44 * s.eta[3] - mc0 - zp * fp1;
+  sum[4] = -D[4] * q - pitch - mc1 + (zp * fp0 - xp * fp2);
+  sum[5] = -D[5] * r - m.yaw_quadratic * D[5] * std::abs(r) * r - l1 * thrust[0] - l2 * thrust[1] +
+           Nh - mc2 + xp * fp1 + b.r;
 
-  const double nu_c_dot[2] = {nu[5] * v_c, -nu[5] * u_c};
-  for (int i = 0; i < 6; ++i) {
-    double a = 0.0;
-    for (int j = 0; j < 6; ++j) a += m.Minv[i][j] * sum[j];
-    ds.nu[i] = a + (i < 2 ? nu_c_dot[i] : 0.0);
-  }
+  // nu' = M^-1 sum, block by block, plus the current's apparent acceleration.
+  const double(*Mi)[6] = m.Minv;
+  ds.nu[0] = Mi[0][0] * sum[0] + Mi[0][2] * sum[2] + Mi[0][4] * sum[4] + r * v_c;
+  ds.nu[2] = Mi[2][0] * sum[0] + Mi[2][2] * sum[2] + Mi[2][4] * sum[4];
+  ds.nu[4] = Mi[4][0] * sum[0] + Mi[4][2] * sum[2] + Mi[4][4] * sum[4];
+  ds.nu[1] = Mi[1][1] * sum[1] + Mi[1][3] * sum[3] + Mi[1][5] * sum[5] - r * u_c;
+  ds.nu[3] = Mi[3][1] * sum[1] + Mi[3][3] * sum[3] + Mi[3][5] * sum[5];
+  ds.nu[5] = Mi[5][1] * sum[1] + Mi[5][3] * sum[3] + Mi[5][5] * sum[5];
 
   // Kinematics (Fossen 2021, ch. 2): position rate R_zyx(phi, theta, psi) nu1, Euler angle
   // rates T(phi, theta) nu2.
   const double cf = tr.cphi, sf = tr.sphi, ct = tr.cth, st = tr.sth, cp = tr.cpsi, sp = tr.spsi;
   const double u = nu[0], v = nu[1], ww = nu[2];
-  ds.eta[0] = cp * ct * u + (-sp * cf + cp * st * sf) * v + (sp * sf + cp * cf * st) * ww;
-  ds.eta[1] = sp * ct * u + (cp * cf + sf * st * sp) * v + (-cp * sf + st * sp * cf) * ww;
+  const double sfst = sf * st, cfst = cf * st;
+  ds.eta[0] = cp * ct * u + (-sp * cf + cp * sfst) * v + (sp * sf + cp * cfst) * ww;
+  ds.eta[1] = sp * ct * u + (cp * cf + sp * sfst) * v + (-cp * sf + sp * cfst) * ww;
   ds.eta[2] = -st * u + ct * sf * v + ct * cf * ww;
-  const double tt = st / ct;
-  ds.eta[3] = w[0] + sf * tt * w[1] + cf * tt * w[2];
-  ds.eta[4] = cf * w[1] - sf * w[2];
-  ds.eta[5] = (sf * w[1] + cf * w[2]) / ct;
+  const double inv_ct = 1.0 / ct, a = sf * q + cf * r;
+  ds.eta[3] = p + st * inv_ct * a;
+  ds.eta[4] = cf * q - sf * r;
+  ds.eta[5] = a * inv_ct;
 
-  // Shaft dynamics: first-order lag towards the (clamped) command, optionally rate limited.
-  const double T_n = m.params.propeller_time_constant, lim = m.params.propeller_rate_limit;
+  // Shaft dynamics: first-order lag towards the command, optionally rate limited.
+  const double lim = m.params.propeller_rate_limit;
   for (int i = 0; i < 2; ++i) {
-    double rate = (std::clamp(n_cmd[i], m.n_min, m.n_max) - s.n[i]) / T_n;
+    double rate = (n_c[i] - s.n[i]) * inv_Tn;
     if (lim > 0.0) rate = std::clamp(rate, -lim, lim);
     ds.n[i] = rate;
   }
 }
 
+}  // namespace
+
+void otter_derivative(const OtterModel& m, const OtterState& s, const AttitudeTrig& tr,
+                      const double n_cmd[2], double current_north, double current_east,
+                      const BodyForce& b, OtterState& ds) {
+  const double n_c[2] = {std::clamp(n_cmd[0], m.n_min, m.n_max),
+                         std::clamp(n_cmd[1], m.n_min, m.n_max)};
+  derivative(m, 1.0 / m.params.propeller_time_constant, s, tr, n_c, current_north, current_east, b,
+             ds);
+}
+
 namespace {
 
-OtterState axpy(const OtterState& s, double a, const OtterState& d) {
-  OtterState r;
+/// A state or a rate of an RK4 stage: the members of OtterState, left uninitialised (every
+/// member is written before it is read).
+struct Stage {
+  double eta[6];
+  double nu[6];
+  double n[2];
+};
+
+Stage axpy(const OtterState& s, double a, const Stage& d) {
+  Stage r;
   for (int i = 0; i < 6; ++i) {
     r.eta[i] = s.eta[i] + a * d.eta[i];
     r.nu[i] = s.nu[i] + a * d.nu[i];
@@ -289,13 +402,37 @@ OtterState axpy(const OtterState& s, double a, const OtterState& d) {
   return r;
 }
 
-/// The attitude trig of s + a d from that of s (cos_sin_shifted: no library call for the small
-/// angle changes of a stage).
-AttitudeTrig shifted(const AttitudeTrig& t, const OtterState& x, double a, const OtterState& d) {
+/// cos_sin_shifted() (core/math.hpp) with its series' divisions by constants replaced by
+/// products with their reciprocals (a rounding of the last term's last bit; the same series and
+/// threshold), nine of these a step, whose divisions cost more than the rest of the series; and
+/// two terms fewer for the small changes of roll and pitch (|delta| < 2e-3).
+void cos_sin_shifted_fast(double c, double s, double delta, double angle, double& c_out,
+                          double& s_out) {
+  const double d2 = delta * delta;
+  if (std::abs(delta) < 2e-3) {  // first omitted terms delta^6/6!, delta^7/7! below 1e-19
+    const double cd = 1.0 - 0.5 * d2 * (1.0 - d2 * (1.0 / 12.0));
+    const double sd = delta * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0)));
+    c_out = c * cd - s * sd;
+    s_out = s * cd + c * sd;
+  } else if (std::abs(delta) < 0.02) {
+    const double cd = 1.0 - 0.5 * d2 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0)));
+    const double sd =
+        delta * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
+    c_out = c * cd - s * sd;
+    s_out = s * cd + c * sd;
+  } else {
+    c_out = std::cos(angle);
+    s_out = std::sin(angle);
+  }
+}
+
+/// The attitude trig of s + a d from that of s (no library call for the small angle changes of
+/// a stage).
+AttitudeTrig shifted(const AttitudeTrig& t, const Stage& x, double a, const Stage& d) {
   AttitudeTrig o;
-  cos_sin_shifted(t.cphi, t.sphi, a * d.eta[3], x.eta[3], o.cphi, o.sphi);
-  cos_sin_shifted(t.cth, t.sth, a * d.eta[4], x.eta[4], o.cth, o.sth);
-  cos_sin_shifted(t.cpsi, t.spsi, a * d.eta[5], x.eta[5], o.cpsi, o.spsi);
+  cos_sin_shifted_fast(t.cphi, t.sphi, a * d.eta[3], x.eta[3], o.cphi, o.sphi);
+  cos_sin_shifted_fast(t.cth, t.sth, a * d.eta[4], x.eta[4], o.cth, o.sth);
+  cos_sin_shifted_fast(t.cpsi, t.spsi, a * d.eta[5], x.eta[5], o.cpsi, o.spsi);
   return o;
 }
 
@@ -305,17 +442,23 @@ OtterState otter_rk4_step(const OtterModel& m, const OtterState& s, const double
                           const CurrentVelocity& current, double dt, const BodyForce* b) {
   static constexpr BodyForce kNone[3] = {};
   if (!b) b = kNone;
-  const double cn = current.speed * std::cos(current.direction);
-  const double ce = current.speed * std::sin(current.direction);
+  double cn = 0.0, ce = 0.0;  // NED components; no trig for still water
+  if (current.speed != 0.0) {
+    cn = current.speed * std::cos(current.direction);
+    ce = current.speed * std::sin(current.direction);
+  }
+  const double n_c[2] = {std::clamp(n_cmd[0], m.n_min, m.n_max),
+                         std::clamp(n_cmd[1], m.n_min, m.n_max)};
+  const double inv_Tn = 1.0 / m.params.propeller_time_constant;
   const AttitudeTrig t1 = attitude_trig(s);
-  OtterState k1, k2, k3, k4;
-  otter_derivative(m, s, t1, n_cmd, cn, ce, b[0], k1);
-  const OtterState x2 = axpy(s, 0.5 * dt, k1);
-  otter_derivative(m, x2, shifted(t1, x2, 0.5 * dt, k1), n_cmd, cn, ce, b[1], k2);
-  const OtterState x3 = axpy(s, 0.5 * dt, k2);
-  otter_derivative(m, x3, shifted(t1, x3, 0.5 * dt, k2), n_cmd, cn, ce, b[1], k3);
-  const OtterState x4 = axpy(s, dt, k3);
-  otter_derivative(m, x4, shifted(t1, x4, dt, k3), n_cmd, cn, ce, b[2], k4);
+  Stage k1, k2, k3, k4;
+  derivative(m, inv_Tn, s, t1, n_c, cn, ce, b[0], k1);
+  const Stage x2 = axpy(s, 0.5 * dt, k1);
+  derivative(m, inv_Tn, x2, shifted(t1, x2, 0.5 * dt, k1), n_c, cn, ce, b[1], k2);
+  const Stage x3 = axpy(s, 0.5 * dt, k2);
+  derivative(m, inv_Tn, x3, shifted(t1, x3, 0.5 * dt, k2), n_c, cn, ce, b[1], k3);
+  const Stage x4 = axpy(s, dt, k3);
+  derivative(m, inv_Tn, x4, shifted(t1, x4, dt, k3), n_c, cn, ce, b[2], k4);
   const double w = dt / 6.0;
   OtterState r;
   for (int i = 0; i < 6; ++i) {

@@ -54,6 +54,12 @@ struct OtterModel {
   double draft = 0.0;                            // m
   double crossflow = 0.0;                        // 1/2 rho T C_d dx of one strip (kg/m^2 times m)
   int strips = 20;                               // cross-flow strips: stations -L/2, ..., L/2 (21)
+  /// Moment sums of the stations x_i for the closed-form cross-flow sum (otter.cpp):
+  /// station_moments[k][p] = sum_{i >= k} x_i^p - sum_{i < k} x_i^p, p = 0..3, k = 0..strips + 1.
+  /// Built by make_otter_model() from length and strips (change neither afterwards).
+  static constexpr int kMaxStrips = 30;
+  double station_moments[kMaxStrips + 2][4] = {};
+  double station_x0 = -1.0, station_dx = 0.1, station_inv_dx = 10.0;  // -L/2, L/strips, strips/L
   double gravity = 9.81;
   // propellers (PVS "experimental propeller data")
   double k_pos = 0.02216 / 2.0, k_neg = 0.01289 / 2.0;  // N s^2 per propeller, T = k n|n|
