@@ -1,7 +1,7 @@
 # Type stubs of the coxswain package (docs/python.md). tests/python/test_api.py checks that they
 # name exactly what the module defines.
 import os
-from typing import Callable, Iterable, Iterator, Mapping, Sequence, Union
+from typing import Callable, Iterable, Iterator, Mapping, Sequence, TypeVar, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -14,6 +14,8 @@ Overrides = Union[Mapping[str, Value], Iterable[str], None]
 PathLike = Union[str, os.PathLike[str]]
 Tau = tuple[float, float]
 Force = tuple[float, float, float]
+# A plant state: VesselState for the 3-DOF models, OtterState for the 6-DOF Otter.
+PlantState = TypeVar("PlantState", "VesselState", "OtterState")
 
 class Issue:
     """One problem of a scenario: where it is and what was expected."""
@@ -64,6 +66,39 @@ class Measurement:
     r: float
     _fields: tuple[str, ...]
     def __init__(self, t: float = 0.0, x: float = 0.0, y: float = 0.0, psi: float = 0.0, u: float = 0.0, v: float = 0.0, r: float = 0.0) -> None: ...
+    def astuple(self) -> tuple[float, ...]: ...
+    def __iter__(self) -> Iterator[float]: ...
+    def __len__(self) -> int: ...
+
+class OtterState:
+    """The 6-DOF Otter's state: eta (NED, zyx Euler angles), nu (BODY), shaft speeds (rad/s)."""
+    x: float
+    y: float
+    z: float
+    phi: float
+    theta: float
+    psi: float
+    u: float
+    v: float
+    w: float
+    p: float
+    q: float
+    r: float
+    n1: float
+    n2: float
+    _fields: tuple[str, ...]
+    def __init__(
+        self, x: float = 0.0, y: float = 0.0, z: float = 0.0, phi: float = 0.0, theta: float = 0.0,
+        psi: float = 0.0, u: float = 0.0, v: float = 0.0, w: float = 0.0, p: float = 0.0,
+        q: float = 0.0, r: float = 0.0, n1: float = 0.0, n2: float = 0.0,
+    ) -> None: ...
+    @property
+    def eta(self) -> tuple[float, float, float, float, float, float]: ...
+    @property
+    def nu(self) -> tuple[float, float, float, float, float, float]: ...
+    @property
+    def n(self) -> tuple[float, float]: ...
+    def horizontal(self) -> VesselState: ...
     def astuple(self) -> tuple[float, ...]: ...
     def __iter__(self) -> Iterator[float]: ...
     def __len__(self) -> int: ...
@@ -157,28 +192,43 @@ def metric_names() -> list[str]:
     """Names of a run's metrics, in summary.json's order."""
 
 class Vessel:
-    """The plant of eqs. (3)-(6)."""
+    """The plant: a 3-DOF vessel of eqs. (3)-(6) (VesselState) or the 6-DOF Otter (OtterState)."""
     def __init__(self, preset: str = "paper-usv") -> None: ...
     @staticmethod
     def from_scenario(scenario: Scenario) -> Vessel: ...
     @property
     def preset(self) -> str: ...
+    @property
+    def six_dof(self) -> bool: ...
+    @property
+    def propeller_limits(self) -> tuple[float, float] | None: ...
     params: VesselParams
     limits: ActuatorLimits
     deviation: ModelDeviation
     def disturbance(self, t: float) -> Force: ...
     def saturate(self, tau: Tau) -> Tau: ...
-    def derivative(self, state: VesselState, tau: Tau, disturbance: Force = (0.0, 0.0, 0.0)) -> VesselState: ...
+    def allocate(self, tau: Tau) -> tuple[float, float]: ...
+    def initial_state(self, state: VesselState) -> OtterState: ...
+    def derivative(self, state: PlantState, tau: Tau, disturbance: Force = (0.0, 0.0, 0.0)) -> PlantState: ...
     def step(
         self,
-        state: VesselState,
+        state: PlantState,
         tau: Tau,
         h: float,
         t: float = 0.0,
         substeps: int = 1,
         integrator: str = "rk4",
         disturbance: Force | None = None,
-    ) -> VesselState: ...
+    ) -> PlantState: ...
+    def step_propellers(
+        self,
+        state: OtterState,
+        n: tuple[float, float],
+        h: float,
+        t: float = 0.0,
+        substeps: int = 1,
+        disturbance: Force | None = None,
+    ) -> OtterState: ...
 
 class ControllerContext:
     """What a controller may know besides its measurements."""

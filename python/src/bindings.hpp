@@ -16,6 +16,7 @@ namespace py = pybind11;
 void bind_errors(py::module_& m);
 void bind_values(py::module_& m);
 void bind_scenario(py::module_& m);
+void bind_otter_state(py::module_& m);
 void bind_vessel(py::module_& m);
 void bind_controllers(py::module_& m);
 void bind_run(py::module_& m);

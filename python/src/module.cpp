@@ -14,6 +14,7 @@ PYBIND11_MODULE(_core, m) {
   cp::bind_errors(m);
   cp::bind_values(m);
   cp::bind_scenario(m);
+  cp::bind_otter_state(m);
   cp::bind_vessel(m);
   cp::bind_controllers(m);
   cp::bind_run(m);
