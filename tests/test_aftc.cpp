@@ -351,6 +351,7 @@ TEST(AftcParams, KeysAreThePaperNames) {
                                              "beta_windup_guard",
                                              "beta_settle_time",
                                              "sideslip_compensation",
+                                             "sideslip_filter_time",
                                              "cross_term_length",
                                              "r_d_max",
                                              "nn_gain_max_r",

@@ -90,8 +90,9 @@ TEST(AftcProfiles, PaperProfileResolvesToSec611Values) {
   EXPECT_EQ(p.fcdo.d_bar[2], 7.0);
   EXPECT_EQ(p.fcdo.boundary_layer, 0.0);
   EXPECT_EQ(p.fcdo.power_layer_slope, 0.0);
-  for (double x : {p.beta_hat_max, p.beta_settle_time, p.cross_term_length, p.r_d_max,
-                   p.Theta_r_max, p.Theta_u_max, p.nn_gain_max_r, p.nn_gain_max_u, p.turn_slowdown})
+  for (double x :
+       {p.beta_hat_max, p.beta_settle_time, p.sideslip_filter_time, p.cross_term_length, p.r_d_max,
+        p.Theta_r_max, p.Theta_u_max, p.nn_gain_max_r, p.nn_gain_max_u, p.turn_slowdown})
     EXPECT_EQ(x, 0.0);
   for (const std::string& s :
        {p.beta_windup_guard, p.sideslip_compensation, p.conditional_adaptation, p.fcdo_power_layer})
@@ -109,6 +110,7 @@ TEST(AftcProfiles, RobustGainsFollowTheDocumentedRules) {
   EXPECT_DOUBLE_EQ(p.k_u, (3.0 / 6.4) * 200.0);
   EXPECT_DOUBLE_EQ(p.k_beta, 1.0 / (4.0 * 6.4 * 6.4));
   EXPECT_DOUBLE_EQ(p.cross_term_length, 6.4);
+  EXPECT_DOUBLE_EQ(p.sideslip_filter_time, 0.1 * 6.4 / 1.0);
   EXPECT_DOUBLE_EQ(p.r_d_max, std::tan(0.5) * 100.0 / 200.0);  // the sideslip bound is tightest
   EXPECT_DOUBLE_EQ(p.nn_gain_max_r, 3.0 * 3.0 / 6.4);          // omega_r < 1/h - omega_r - k_psi
   EXPECT_DOUBLE_EQ(p.Theta_r_max, p.nn_gain_max_r / 0.83);
@@ -191,6 +193,49 @@ TEST(AftcRobustGuidance, WindupGuardFreezesBetaHatAndCompensationUsesTheMeasured
   EXPECT_NE(g.state().beta_hat, 0.1);
   // At rest the floor 0.5 m/s keeps atan(v / u) from jumping: v = 0.1 gives atan(0.2).
   EXPECT_DOUBLE_EQ(g.evaluate({0.0, 0.0, 1.0, 0.0, 0.0, 0.1, 0.0}).beta_m, std::atan(0.2));
+}
+
+TEST(AftcRobustGuidance, SideslipFilterIsAFirstOrderLowPassStartedAtTheFirstMeasurement) {
+  IalosParams ip{10.0, 6.0, 10.0, 0.5, true, 0.5, 2.0};  // filter time constant 2 s
+  Ialos g(StraightLine{0.0, 0.0, 0.0}, ip);
+  g.reset(0.0, 0.0, 0.0);
+  const Measurement first{0.0, 0.0, 1.0, 0.0, 1.0, 0.2, 0.0},
+      then{0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0};
+  IalosOutput o = g.evaluate(first);
+  EXPECT_DOUBLE_EQ(o.beta_m, std::atan(0.2));  // the first period: the measurement itself
+  g.advance(o, 0.01);
+  const double h = 0.01;
+  for (int k = 0; k < 100; ++k) {  // v drops to 0: beta_m decays as exp(-t / 2 s)
+    o = g.evaluate(then);
+    EXPECT_EQ(o.beta_m_raw, 0.0);
+    EXPECT_NEAR(o.beta_m, std::atan(0.2) * std::exp(-k * h / 2.0), 1e-15);
+    g.advance(o, h);
+  }
+}
+
+TEST(AftcRobustGuidance, SideslipFilterEndsTheOttersYawLimitCycle) {
+  // The Otter at 0.75 m/s (half its nominal speed) on a line 10 m off: its sway answers the yaw
+  // rate within about a second (m22 / d22 = 1 s), and the raw measured sideslip closes a loop
+  // psi -> v -> psi_d -> r_d through the differentiator that the propellers' lag turns into a
+  // yaw limit cycle of about 2.5 s with both propellers swinging over their range. Low-passed
+  // over 0.1 Delta / u_d the compensation keeps the steady sideslip and the cycle is gone.
+  const auto run = [](const std::string& keys) {
+    return run_scenario(
+        load_scenario_text("duration: 200\npath: {type: straight}\nvessel: {preset: otter}\n"
+                           "initial_state: {x: 0, y: 10, psi_deg: -45}\n"
+                           "controller: {type: aftc, u_d: 0.75, aftc: {" +
+                               keys + "}}\noutput: {record_every: 10, lyapunov: false}\n",
+                           "otter-line"),
+        "aftc");
+  };
+  const RunArtifacts filtered = run(""), raw = run("sideslip_filter_time: 0");
+  const Metrics& mf = filtered.result.metrics;
+  const Metrics& mr = raw.result.metrics;
+  EXPECT_EQ(filtered.result.status, RunStatus::ok);
+  EXPECT_GT(mr.saturated_fraction_tail_tau_u, 0.1);
+  EXPECT_LT(mf.saturated_fraction_tail_tau_u, 0.01);
+  EXPECT_LT(mf.rms_ye_tail, 0.01);
+  EXPECT_LT(mf.tv_tau_r, 0.2 * mr.tv_tau_r);
 }
 
 TEST(AftcRobustGuidance, SettleTimeKeepsTheApproachOutOfTheCrabAngle) {

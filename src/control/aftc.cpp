@@ -48,9 +48,9 @@ AftcController::AftcController(ControllerContext ctx, AftcParams params)
       beta_source_(params_.beta_source == "measured" ? BetaSource::measured : BetaSource::estimate),
       differentiator_(params_.differentiator == "first_order" ? Differentiator::first_order
                                                               : Differentiator::td),
-      ialos_(ctx_.path,
-             IalosParams{params_.Delta, params_.k_beta, params_.k_s, params_.beta_hat_max,
-                         switch_on(params_.sideslip_compensation), 0.5 * ctx_.u_d}),
+      ialos_(ctx_.path, IalosParams{params_.Delta, params_.k_beta, params_.k_s,
+                                    params_.beta_hat_max, switch_on(params_.sideslip_compensation),
+                                    0.5 * ctx_.u_d, params_.sideslip_filter_time}),
       td3_(params_.td3),
       td2_(params_.td2),
       psi_filter_(params_.filter_time_constant),

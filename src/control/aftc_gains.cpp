@@ -41,9 +41,9 @@ void paper_values(AftcParams& p) {  // Sec. 6.1.1 and docs/equations.md's choice
   rule(p.fcdo.d_bar[1], 5.0);
   rule(p.fcdo.d_bar[2], 7.0);
   rule(p.fcdo.boundary_layer, 0.0);
-  for (double* x :
-       {&p.beta_hat_max, &p.beta_settle_time, &p.cross_term_length, &p.r_d_max, &p.Theta_r_max,
-        &p.Theta_u_max, &p.nn_gain_max_r, &p.nn_gain_max_u, &p.turn_slowdown})
+  for (double* x : {&p.beta_hat_max, &p.beta_settle_time, &p.sideslip_filter_time,
+                    &p.cross_term_length, &p.r_d_max, &p.Theta_r_max, &p.Theta_u_max,
+                    &p.nn_gain_max_r, &p.nn_gain_max_u, &p.turn_slowdown})
     rule(*x, 0.0);
 }
 
@@ -71,6 +71,10 @@ void robust_values(AftcParams& p, const ControllerContext& ctx) {
   rule(p.cross_term_length, Delta);
   // Three guidance time constants Delta / u_d of settling before eq. (18) learns (aftc.cpp).
   rule(p.beta_settle_time, 3.0 * Delta / u_d);
+  // The measured sideslip low-passed with its corner at 10 u_d / Delta, about the yaw-rate loop's
+  // bandwidth: sideslip changing at the guidance's pace is compensated, the heading loop's own
+  // fast sway is not fed back into psi_d (docs/equations.md, "Sideslip filter").
+  rule(p.sideslip_filter_time, 0.1 * Delta / u_d);
 
   // Yaw: heading bandwidth k_psi = 3 u_d / Delta (three times the guidance's own rate u_d / Delta),
   // the yaw-rate loop three times faster again (omega_r = k_r / m33 = 3 k_psi), surge at k_psi.

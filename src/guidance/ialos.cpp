@@ -16,10 +16,12 @@ Ialos::Ialos(Path path, IalosParams p) : path_(std::move(path)), p_(p) {
   require_positive(p_.k_s, "k_s");
   if (!(p_.beta_max >= 0.0) || !std::isfinite(p_.beta_max))
     throw std::invalid_argument("beta_hat_max must be a finite number >= 0");
+  if (!(p_.sideslip_filter_time >= 0.0) || !std::isfinite(p_.sideslip_filter_time))
+    throw std::invalid_argument("sideslip_filter_time must be a finite number >= 0");
 }
 
 void Ialos::reset(double theta0, double beta_hat0, double psi_reference) {
-  s_ = {theta0, beta_hat0, psi_reference};
+  s_ = {theta0, beta_hat0, psi_reference, 0.0, false};
 }
 
 IalosOutput Ialos::evaluate(const Measurement& m) const {
@@ -37,7 +39,12 @@ IalosOutput Ialos::evaluate(const Measurement& m) const {
   // and beta_hat is left with the part no measurement shows (a current); clamped like beta_hat.
   if (p_.compensate_sideslip) {
     const double bm = std::atan(m.v / std::max(std::abs(m.u), p_.speed_floor));
-    o.beta_m = p_.beta_max > 0.0 ? clamp(bm, -p_.beta_max, p_.beta_max) : bm;
+    o.beta_m_raw = p_.beta_max > 0.0 ? clamp(bm, -p_.beta_max, p_.beta_max) : bm;
+    // Low-passed, the compensation removes the steady sideslip (a turn's, a current's) but not
+    // the sway transient of the heading loop itself: on a hull whose sway answers the yaw rate
+    // quickly (the Otter) the raw beta_m closes a fast loop psi -> v -> psi_d (docs/equations.md).
+    const bool filtered = p_.sideslip_filter_time > 0.0 && s_.beta_m_started;
+    o.beta_m = filtered ? s_.beta_m_filtered : o.beta_m_raw;
   }
   const double psi_d = f.gamma_p - o.beta_m - std::atan(f.y_e / p_.Delta + s_.beta_hat);
   o.psi_d = wrap_to_pi(psi_d);
@@ -59,6 +66,15 @@ void Ialos::advance(const IalosOutput& out, double h, bool freeze_beta) {
   if (!freeze_beta) s_.beta_hat += h * out.beta_hat_dot;  // eq. (18), forward Euler
   if (p_.beta_max > 0.0) s_.beta_hat = clamp(s_.beta_hat, -p_.beta_max, p_.beta_max);
   s_.psi_d_unwrapped = out.psi_d_unwrapped;
+  if (p_.sideslip_filter_time > 0.0) {  // first-order low pass, exact for a held input
+    if (!s_.beta_m_started) {
+      s_.beta_m_filtered = out.beta_m_raw;
+      s_.beta_m_started = true;
+    } else {
+      const double a = 1.0 - std::exp(-h / p_.sideslip_filter_time);
+      s_.beta_m_filtered += a * (out.beta_m_raw - s_.beta_m_filtered);
+    }
+  }
 }
 
 }  // namespace coxswain

@@ -88,6 +88,7 @@ struct AftcParams {
   std::string beta_windup_guard = "auto";       // beta_hat frozen far from the path / saturated
   double beta_settle_time = kAuto;              // and until settled near the path this long (s)
   std::string sideslip_compensation = "auto";   // psi_d corrected by the measured sideslip
+  double sideslip_filter_time = kAuto;          // its low-pass time constant (s)
   double cross_term_length = kAuto;             // Lambda of the scaled cross term (m)
   double r_d_max = kAuto;                       // bound of the virtual yaw rate r_d (rad/s)
   double Theta_r_max = kAuto;                   // projection bound of Theta_r_hat
@@ -178,6 +179,9 @@ void visit_params(V& v, AftcParams& p) {
            "been false this long; auto = 3 Delta / u_d");
   v.choice("sideslip_compensation", p.sideslip_compensation, sw,
            "robust: psi_d of eq. (17) corrected by the measured sideslip atan(v / u)");
+  v.number("sideslip_filter_time", p.sideslip_filter_time, nonneg_a, "s",
+           "robust, with sideslip_compensation: time constant of the low pass the measured "
+           "sideslip goes through; auto = 0.1 Delta / u_d; 0 = unfiltered");
   v.number(
       "cross_term_length", p.cross_term_length, nonneg_a, "m",
       "robust: vartheta of eq. (38) divided by Lambda^2 + y_e^2 (V1 = ln(1 + y_e^2/Lambda^2)/2); "

@@ -19,9 +19,10 @@ struct IalosParams {
   double k_beta = 6.0;  // sideslip adaptation gain k_beta (1/s), > 0, eq. (18)
   double k_s = 10.0;    // along-track gain k_s (1/s), > 0, eq. (19)
   // Beyond the paper (AFTC's robust profile, docs/equations.md); the defaults are the paper's law.
-  double beta_max = 0.0;             // > 0: beta_hat projected onto [-beta_max, beta_max]; 0 none
-  bool compensate_sideslip = false;  // psi_d -= beta_m, the measured sideslip (clamped)
-  double speed_floor = 0.0;          // |u| floor of beta_m = atan(v / max(|u|, floor)) (m/s)
+  double beta_max = 0.0;              // > 0: beta_hat projected onto [-beta_max, beta_max]; 0 none
+  bool compensate_sideslip = false;   // psi_d -= beta_m, the measured sideslip (clamped)
+  double speed_floor = 0.0;           // |u| floor of beta_m = atan(v / max(|u|, floor)) (m/s)
+  double sideslip_filter_time = 0.0;  // > 0: beta_m low-pass filtered with this time constant (s)
 };
 
 struct IalosState {
@@ -29,6 +30,9 @@ struct IalosState {
   double beta_hat = 0.0;         // sideslip estimate (rad)
   double psi_d_unwrapped = 0.0;  // psi_d of the last step, unwrapped (rad); after reset, the
                                  // reference the first psi_d is unwrapped against
+  double beta_m_filtered =
+      0.0;                      // the low-passed measured sideslip (rad), with sideslip_filter_time
+  bool beta_m_started = false;  // false until the first measurement has set beta_m_filtered
 };
 
 /// Everything at the start of one period. Units: rad, rad/s, m, m/s, path-parameter units.
@@ -45,6 +49,7 @@ struct IalosOutput {
   double U = 0.0;                // speed sqrt(u^2 + v^2) (m/s)
   double los_norm = 1.0;         // sqrt(Delta^2 + (y_e + Delta beta_hat)^2) (m), eqs. (18)-(25)
   double beta_m = 0.0;           // measured sideslip subtracted from psi_d (0 unless compensated)
+  double beta_m_raw = 0.0;       // this period's measured sideslip, before the low-pass filter
 };
 
 class Ialos {
