@@ -276,7 +276,7 @@ TEST(SteadyState, TurnOfPaperUsvOnA50mCircleMatchesHandValues) {
   EXPECT_EQ(steady_turn(p, 1.5, 0.0).tau_r, 0.0);
   // No steady turn once m11 kappa u / d22 reaches 1: u = 1 on a 2 m radius.
   EXPECT_FALSE(steady_turn(p, 1.0, 0.5).exists);
-  EXPECT_FALSE(steady_shortfalls(steady_demand(p, {}, 1.0, 0.5, {}), {}).empty());
+  EXPECT_FALSE(steady_shortfalls(steady_demand(p, {}, 1.0, 0.5, {}), ActuatorLimits{}).empty());
 }
 
 TEST(SteadyState, DemandAddsTheDisturbanceAndShortfallsUseThe80PercentBounds) {

@@ -7,6 +7,7 @@
 
 #include "coxswain/control/aftc.hpp"
 #include "coxswain/core/text.hpp"
+#include "coxswain/vessel/otter_steady_state.hpp"
 #include "coxswain/vessel/steady_state.hpp"
 
 namespace coxswain {
@@ -21,6 +22,21 @@ double fastest_speed(const Scenario& s) {
 
 }  // namespace
 
+SteadyDemand plant_steady_demand(const Scenario& s, double u, double kappa,
+                                 const BodyForce& bound) {
+  const double k = std::abs(kappa);
+  if (s.truth.otter)
+    return demand_of(otter_steady_turn(*s.truth.otter, u, k), s.truth.params, u, bound);
+  return demand_of(steady_turn(s.truth.params, s.truth.terms, u, k, s.truth.deviation),
+                   s.truth.params, u, bound);
+}
+
+std::vector<std::string> plant_steady_shortfalls(const Scenario& s, const SteadyDemand& d,
+                                                 const FeasibilityThresholds& th) {
+  if (s.truth.otter) return steady_shortfalls(d, otter_thrusters(*s.truth.otter), th);
+  return steady_shortfalls(d, s.truth.limits, th);
+}
+
 std::vector<std::string> path_fit_warnings(const Scenario& s, const std::string& controller_type) {
   std::vector<std::string> w;
   const std::string type = controller_type.empty() ? s.controller.type : controller_type;
@@ -34,13 +50,11 @@ std::vector<std::string> path_fit_warnings(const Scenario& s, const std::string&
   // The steady demand on the true plant with the largest disturbance on each axis, as the field
   // battery's feasibility check (docs/field.md), against the limits themselves. Sharp corners
   // (radius 0) are turned at the waypoints, not sailed as arcs: only the legs are checked.
-  // steady_turn() solves the diagonal model of eq. (4) only: for the general 3-DOF model and the
-  // Otter (issue 11) nothing is said rather than something wrong.
-  if (!s.truth.otter && s.truth.terms.diagonal()) {
+  {
     const BodyForce bound{s.truth.disturbance.u.bound(), s.truth.disturbance.v.bound(),
                           s.truth.disturbance.r.bound()};
-    const SteadyDemand d = steady_demand(s.truth.params, s.truth.deviation, u, kappa, bound);
-    for (const std::string& why : steady_shortfalls(d, s.truth.limits, {1.0, 0.5}))
+    const SteadyDemand d = plant_steady_demand(s, u, kappa, bound);
+    for (const std::string& why : plant_steady_shortfalls(s, d, {1.0, 0.5}))
       w.push_back("the vessel cannot follow the path" + at + ": " + why +
                   "; lower u_d (controller.u_d, the legs' speeds) or widen the path's turns");
   }

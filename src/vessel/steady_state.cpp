@@ -23,14 +23,92 @@ SteadyTurn steady_turn(const VesselParams& p, double u, double kappa, const Mode
   return t;
 }
 
+namespace {
+
+/// g(v) of the general model's sway balance (steady_state.hpp) and the turn it gives.
+struct SwayBalance {
+  const VesselParams& p;
+  const ManeuveringTerms& t;
+  const ModelDeviation& dev;
+  double u, kappa;
+  double r_of(double v) const { return kappa * std::hypot(u, v); }
+  double operator()(double v) const {
+    const NominalAccel f = maneuvering_accel(p, t, u, v, r_of(v));
+    return (1.0 + dev.k_v) * f.f_v + t.m23 / p.m22 * (1.0 + dev.k_r) * f.f_r;
+  }
+};
+
+/// The root of g in [a, b] (g(a), g(b) of opposite signs or zero) by bisection to the last bit.
+double bisect(const SwayBalance& g, double a, double b) {
+  double ga = g(a);
+  for (int i = 0; i < 200; ++i) {
+    const double m = 0.5 * (a + b);
+    if (m == a || m == b) break;
+    const double gm = g(m);
+    if (gm == 0.0) return m;
+    if ((gm < 0.0) == (ga < 0.0)) {
+      a = m;
+      ga = gm;
+    } else {
+      b = m;
+    }
+  }
+  return 0.5 * (a + b);
+}
+
+}  // namespace
+
+SteadyTurn steady_turn(const VesselParams& p, const ManeuveringTerms& t, double u, double kappa,
+                       const ModelDeviation& dev) {
+  if (t.diagonal()) return steady_turn(p, u, kappa, dev);
+  SteadyTurn out;
+  out.u = u;
+  const SwayBalance g{p, t, dev, u, kappa};
+  // Scan outwards from v = 0 on both sides at once over sideslips up to 80 degrees: the first
+  // bracket with a sign change holds the root nearest the straight run.
+  const int n = 4000;
+  const double dv = std::abs(u) * std::tan(80.0 * 3.14159265358979323846 / 180.0) / n;
+  const double g0 = g(0.0);
+  bool found = g0 == 0.0;
+  double best = 0.0;
+  double prev[2] = {g0, g0};
+  for (int i = 1; i <= n && !found; ++i) {
+    for (int k = 0; k < 2; ++k) {
+      const double side = k == 0 ? 1.0 : -1.0, a = side * dv * (i - 1), b = side * dv * i;
+      const double gb = g(b);
+      if ((prev[k] < 0.0) != (gb < 0.0) || gb == 0.0) {
+        const double root = gb == 0.0 ? b : bisect(g, a, b);
+        if (!found || std::abs(root) < std::abs(best)) best = root;
+        found = true;
+      }
+      prev[k] = gb;
+    }
+  }
+  if (!found) return out;
+  out.exists = true;
+  out.v = best;
+  out.r = g.r_of(best);
+  out.beta = std::atan2(out.v, out.u);
+  const NominalAccel f = maneuvering_accel(p, t, u, out.v, out.r);
+  const double det = p.m22 * p.m33 - t.m23 * t.m23;
+  out.tau_r = -(1.0 + dev.k_r) * f.f_r * det / p.m22;
+  out.tau_u = -(1.0 + dev.k_u) * p.m11 * f.f_u;
+  return out;
+}
+
 double steady_surge_thrust(const VesselParams& p, double u, const ModelDeviation& dev) {
   return (1.0 + dev.k_u) * p.d11 * u;
 }
 
 SteadyDemand steady_demand(const VesselParams& p, const ModelDeviation& dev, double u,
                            double kappa_max, const BodyForce& disturbance_bound) {
+  return demand_of(steady_turn(p, u, std::abs(kappa_max), dev), p, u, disturbance_bound);
+}
+
+SteadyDemand demand_of(const SteadyTurn& turn, const VesselParams& p, double u,
+                       const BodyForce& disturbance_bound) {
   SteadyDemand d;
-  d.turn = steady_turn(p, u, std::abs(kappa_max), dev);
+  d.turn = turn;
   d.tau_u = d.turn.tau_u + std::abs(disturbance_bound.u);
   d.tau_r = std::abs(d.turn.tau_r) + std::abs(disturbance_bound.r);
   // A constant side force b_v alone holds v = b_v / d22 on a straight line (sway of eq. 4).
@@ -47,30 +125,65 @@ std::string format(const char* fmt, Args... args) {
 }
 }  // namespace
 
-std::vector<std::string> steady_shortfalls(const SteadyDemand& d, const ActuatorLimits& lim,
-                                           const FeasibilityThresholds& th) {
+namespace {
+
+/// The shortfalls every check shares: the turn's existence (then nothing else is said) and the
+/// sideslip; `forces` adds those of the actuators.
+template <class Forces>
+std::vector<std::string> shortfalls(const SteadyDemand& d, const FeasibilityThresholds& th,
+                                    Forces forces) {
   std::vector<std::string> out;
   if (!d.turn.exists) {
     out.push_back(
-        "no steady turn exists at this speed and curvature (the sway balance needs a "
-        "sideslip of 90 degrees or more)");
+        "no steady turn exists at this speed and curvature (the sway balance has no solution "
+        "below 80 degrees of sideslip)");
     return out;
   }
-  const double pct = 100.0 * th.thrust_fraction;
-  const double u_avail = th.thrust_fraction * lim.tau_u_max;
-  if (!(d.tau_u <= u_avail))
-    out.push_back(format("steady surge force %.4g N exceeds %.0f %% of tau_u_max (%.4g N)", d.tau_u,
-                         pct, u_avail));
-  const double r_avail = th.thrust_fraction * std::min(std::abs(lim.tau_r_min), lim.tau_r_max);
-  if (!(d.tau_r <= r_avail))
-    out.push_back(format("steady yaw moment %.4g N m exceeds %.0f %% of the yaw limit (%.4g N m)",
-                         d.tau_r, pct, r_avail));
+  forces(out, 100.0 * th.thrust_fraction);
   if (!(d.sideslip <= th.max_sideslip))
     out.push_back(
         format("steady sideslip %.3g rad exceeds %.3g rad (the small-sideslip "
                "assumption)",
                d.sideslip, th.max_sideslip));
   return out;
+}
+
+}  // namespace
+
+std::vector<std::string> steady_shortfalls(const SteadyDemand& d, const ActuatorLimits& lim,
+                                           const FeasibilityThresholds& th) {
+  return shortfalls(d, th, [&](std::vector<std::string>& out, double pct) {
+    const double u_avail = th.thrust_fraction * lim.tau_u_max;
+    if (!(d.tau_u <= u_avail))
+      out.push_back(format("steady surge force %.4g N exceeds %.0f %% of tau_u_max (%.4g N)",
+                           d.tau_u, pct, u_avail));
+    const double r_avail = th.thrust_fraction * std::min(std::abs(lim.tau_r_min), lim.tau_r_max);
+    if (!(d.tau_r <= r_avail))
+      out.push_back(format("steady yaw moment %.4g N m exceeds %.0f %% of the yaw limit (%.4g N m)",
+                           d.tau_r, pct, r_avail));
+  });
+}
+
+std::vector<std::string> steady_shortfalls(const SteadyDemand& d, const TwinThrusters& tw,
+                                           const FeasibilityThresholds& th) {
+  return shortfalls(d, th, [&](std::vector<std::string>& out, double pct) {
+    // tau_u = T1 + T2, tau_r = l (T1 - T2) (thrusters.hpp): the propeller on the turn's outside
+    // carries tau_u / 2 + tau_r / (2 l), the other tau_u / 2 - tau_r / (2 l).
+    const double high = 0.5 * d.tau_u + 0.5 * d.tau_r / tw.lever;
+    const double low = 0.5 * d.tau_u - 0.5 * d.tau_r / tw.lever;
+    const double t_max = th.thrust_fraction * tw.thrust_max();
+    const double t_min = th.thrust_fraction * tw.thrust_min();
+    if (!(high <= t_max))
+      out.push_back(
+          format("steady thrust %.4g N of one propeller exceeds %.0f %% of its maximum "
+                 "(%.4g N)",
+                 high, pct, t_max));
+    if (!(low >= t_min))
+      out.push_back(
+          format("steady thrust %.4g N of one propeller is below %.0f %% of its astern "
+                 "limit (%.4g N)",
+                 low, pct, t_min));
+  });
 }
 
 }  // namespace coxswain

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "coxswain/scenario/scenario.hpp"
+#include "coxswain/vessel/steady_state.hpp"
 
 namespace coxswain {
 
@@ -14,8 +15,19 @@ namespace coxswain {
 /// yaw moment of that turn above the yaw limit; no steady turn, or one whose sideslip exceeds
 /// 0.5 rad (the turning radius at u_d is larger than the path's). And for AFTC and LOS-PID, a
 /// look-ahead Delta longer than the path's smallest radius. The steady states are those of the
-/// diagonal model of eq. (4): for the general 3-DOF model and the Otter only the look-ahead is
-/// checked. Empty when everything fits.
+/// scenario's own plant (plant_steady_demand()). Empty when everything fits.
+/// The steady demand of the scenario's true plant at surge speed u on a turn of curvature
+/// kappa with the disturbance bound: the diagonal model's closed form, the general 3-DOF
+/// model's sway balance, or the Otter's 6-DOF equilibrium (steady_state.hpp,
+/// otter_steady_state.hpp).
+SteadyDemand plant_steady_demand(const Scenario& s, double u, double kappa,
+                                 const BodyForce& disturbance_bound);
+
+/// What of `demand` the plant's actuators cannot give: against eq. (6)'s box, or the Otter's
+/// propellers' achievable set.
+std::vector<std::string> plant_steady_shortfalls(const Scenario& s, const SteadyDemand& demand,
+                                                 const FeasibilityThresholds& thresholds);
+
 std::vector<std::string> path_fit_warnings(const Scenario& s,
                                            const std::string& controller_type = "");
 

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "coxswain/core/types.hpp"
+#include "coxswain/vessel/maneuvering_model.hpp"
+#include "coxswain/vessel/thrusters.hpp"
 #include "coxswain/vessel/vessel_model.hpp"
 
 namespace coxswain {
@@ -20,6 +22,7 @@ struct SteadyTurn {
   double beta = 0.0;        // sideslip atan2(v, u) (rad)
   double tau_u = 0.0;       // surge force that holds the turn (N)
   double tau_r = 0.0;       // yaw moment that holds the turn (N m)
+  double roll = 0.0;        // heel angle of the turn (rad; 6-DOF models only, else 0)
 };
 
 /// The steady turn of the plant (nominal parameters `p` with the deviation `dev` of Remark 1) at
@@ -38,6 +41,16 @@ SteadyTurn steady_turn(const VesselParams& p, double u, double kappa,
 /// du/dt = v = r = 0).
 double steady_surge_thrust(const VesselParams& p, double u, const ModelDeviation& dev = {});
 
+/// The same for the general 3-DOF model (maneuvering_model.hpp): with every acceleration of
+/// M nu' = M (1 + k) f + tau zero and no sway input, the sway balance
+///   g(v) = (1 + k_v) f_v + (m23 / m22) (1 + k_r) f_r = 0,   f = f(u, v, r = kappa U)
+/// is solved for v (the root nearest v = 0, by a scan over sideslips up to 80 degrees and
+/// bisection to the last bit), then tau_r = -(1 + k_r) f_r det(M_vr) / m22 and
+/// tau_u = -(1 + k_u) m11 f_u. exists = false when g has no root there. For diagonal() terms
+/// this is steady_turn(p, u, kappa, dev), the closed form.
+SteadyTurn steady_turn(const VesselParams& p, const ManeuveringTerms& t, double u, double kappa,
+                       const ModelDeviation& dev = {});
+
 /// What following a path at surge speed u costs in steady state, in the worst case over the
 /// path: the steady turn at its largest curvature plus the largest disturbance on each axis.
 struct SteadyDemand {
@@ -53,6 +66,12 @@ struct SteadyDemand {
 SteadyDemand steady_demand(const VesselParams& p, const ModelDeviation& dev, double u,
                            double kappa_max, const BodyForce& disturbance_bound);
 
+/// The demand of a steady turn `turn` already solved (any model) plus the disturbance bound;
+/// the sideslip of the side force taken on the linear sway damping d22 of `p` (the model's
+/// slope at v = 0: an upper bound for damping that grows with |v|).
+SteadyDemand demand_of(const SteadyTurn& turn, const VesselParams& p, double u,
+                       const BodyForce& disturbance_bound);
+
 /// The thresholds of a feasibility check.
 struct FeasibilityThresholds {
   double thrust_fraction = 0.8;  // share of the limit the steady inputs may use
@@ -64,6 +83,13 @@ struct FeasibilityThresholds {
 /// within thrust_fraction of the smaller of |tau_r_min| and tau_r_max (a path may turn either
 /// way), the sideslip within max_sideslip, and a steady turn that exists.
 std::vector<std::string> steady_shortfalls(const SteadyDemand& demand, const ActuatorLimits& limits,
+                                           const FeasibilityThresholds& thresholds = {});
+
+/// The same for twin propellers (thrusters.hpp): the demand's worst corner, T = tau_u / 2 +-
+/// tau_r / (2 l), within thrust_fraction of each propeller's [T_min, T_max] (the achievable set
+/// shrunk by that fraction, not its bounding box), and the sideslip and existence as above.
+std::vector<std::string> steady_shortfalls(const SteadyDemand& demand,
+                                           const TwinThrusters& thrusters,
                                            const FeasibilityThresholds& thresholds = {});
 
 }  // namespace coxswain

@@ -9,6 +9,7 @@
 #include "../campaign/random.hpp"
 #include "coxswain/core/math.hpp"
 #include "coxswain/environment/disturbance.hpp"
+#include "coxswain/experiment/path_fit.hpp"
 #include "coxswain/path/path.hpp"
 
 namespace coxswain {
@@ -195,8 +196,8 @@ FieldCase FieldCaseBuilder::build(std::uint64_t index) const {
   c.kappa_max = max_curvature(s.path, lo, hi);
   const BodyForce bound{s.truth.disturbance.u.bound(), s.truth.disturbance.v.bound(),
                         s.truth.disturbance.r.bound()};
-  c.demand = steady_demand(s.truth.params, s.truth.deviation, c.speed, c.kappa_max, bound);
-  c.infeasible = steady_shortfalls(c.demand, s.truth.limits, spec_.feasibility);
+  c.demand = plant_steady_demand(s, c.speed, c.kappa_max, bound);
+  c.infeasible = plant_steady_shortfalls(s, c.demand, spec_.feasibility);
   return c;
 }
 
