@@ -14,11 +14,7 @@ integrator:
   method: rk4
   substeps: 1
 vessel:
-  preset: paper-usv       # each case sets its own
-  deviation:              # Remark 1: the paper's "about 10 percent" of model deviation
-    k_u: 0.1
-    k_v: 0.1
-    k_r: 0.1
+  preset: paper-usv       # each case sets its own (and the 3-DOF ones their deviation, below)
 controller:
   type: aftc              # every gain at its default: the battery judges what a user gets
 output:
@@ -26,12 +22,16 @@ output:
   lyapunov: false         # not judged; `--case N` runs faster without it
 
 field:
-  # One line per vessel preset of the diagonal model of eqs. (3)-(5), which the feasibility check
-  # (vessel/steady_state.hpp) solves: its name and the speed it is nominally commanded at (m/s).
-  # Not yet here: cybership2 (nonlinear damping) and otter (6 DOF), docs/field.md.
+  # One line per vessel preset: its name, the speed it is nominally commanded at (m/s) and, for
+  # the 3-DOF models, Remark 1's deviation of the true plant from the nominal one (the paper's
+  # "about 10 percent"); the Otter's is its 6 DOF, which the controllers do not model.
   vessels:
-    - {preset: paper-usv, speed: 1.0}             # the paper's u_d
-    - {preset: cybership2-diagonal, speed: 0.2}   # (choice) a model-basin speed of the 1.255 m model ship
+    - {preset: paper-usv, speed: 1.0, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1}}  # the paper's u_d
+    # (choice) 0.2 m/s: a model-basin speed of the 1.255 m model ship, linear damping only
+    - {preset: cybership2-diagonal, speed: 0.2, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1}}
+    # the full model at its preset's nominal speed (docs/vessels.md)
+    - {preset: cybership2, speed: 0.3, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1}}
+    - {preset: otter, speed: 1.5}                 # its preset's nominal speed
   # Each path: a scenario path section (or a corner mission, generated), the distance sailed
   # along it (m), besides the way from the start to the path, before the judged tail, and the
   # path variable of the point the starts are placed from (start_theta, default 0).

@@ -14,6 +14,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,9 @@ inline constexpr const char* kDefaultFieldBattery = "field/battery";
 struct FieldVessel {
   std::string preset;
   double nominal_speed = 1.0;  // m/s; the battery's speed factors multiply it
+  // Remark 1's deviation of the true plant from the nominal model, for the 3-DOF presets
+  // (vessel.deviation of each case); none for the Otter, whose unmodelled part is its 6 DOF.
+  std::optional<ModelDeviation> deviation;
 };
 
 /// A path of the battery: a scenario `path` section, and the distance sailed along it (besides

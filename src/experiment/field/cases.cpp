@@ -183,6 +183,11 @@ FieldCase FieldCaseBuilder::build(std::uint64_t index) const {
                  "initial_state.r=0",
                  "environment.disturbance=" + disturbance_yaml(spec_, dist, g.truth.limits),
                  "duration=" + format_double(duration)};
+  if (vessel.deviation)
+    for (const auto& [key, k] :
+         {std::pair{"k_u", vessel.deviation->k_u}, std::pair{"k_v", vessel.deviation->k_v},
+          std::pair{"k_r", vessel.deviation->k_r}})
+      c.overrides.push_back(std::string("vessel.deviation.") + key + "=" + format_double(k));
   c.overrides.insert(c.overrides.end(), spec_.overrides.begin(), spec_.overrides.end());
 
   const Scenario s = load_scenario_text(spec_.text, spec_.source, c.overrides);

@@ -104,7 +104,7 @@ void read_vessels(MapReader& f, FieldSpec& spec) {
   for (const auto& p : vessel_presets()) presets.emplace_back(p.name);
   std::string list;
   for (const auto& p : presets) list += (list.empty() ? "" : ", ") + p;
-  read_list(f, "vessels", "vessels {preset, speed}", "{preset: NAME, speed: m/s}",
+  read_list(f, "vessels", "vessels {preset, speed, deviation}", "{preset: NAME, speed: m/s}",
             [&](const YAML::Node& e, const std::string& kp, std::set<std::string>& seen) {
               MapReader v(e, kp, ctx);
               FieldVessel vessel;
@@ -121,6 +121,22 @@ void read_vessels(MapReader& f, FieldSpec& spec) {
               if (!v.has("speed"))
                 ctx.error(e, kp + ".speed", "missing: the vessel's nominal speed (m/s, > 0)");
               v.number("speed", vessel.nominal_speed, Range::positive(), "m/s", "nominal speed");
+              if (v.has("deviation")) {
+                if (find_vessel_preset(vessel.preset)->otter) {
+                  ctx.error(v.key_node("deviation"), kp + ".deviation",
+                            "the otter is a 6-DOF model: its deviation from the controllers' "
+                            "nominal model is its own dynamics, not Remark 1's k_u, k_v, k_r");
+                } else {
+                  MapReader d(v.node("deviation"), kp + ".deviation", ctx);
+                  ModelDeviation dev;
+                  const Range above_minus_one = Range::above(-1.0);
+                  d.number("k_u", dev.k_u, above_minus_one, "-", "surge deviation");
+                  d.number("k_v", dev.k_v, above_minus_one, "-", "sway deviation");
+                  d.number("k_r", dev.k_r, above_minus_one, "-", "yaw deviation");
+                  d.finish();
+                  vessel.deviation = dev;
+                }
+              }
               v.finish();
               if (unique_name(vessel.preset, seen, preset, kp + ".preset", ctx))
                 spec.vessels.push_back(vessel);
