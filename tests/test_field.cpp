@@ -558,23 +558,27 @@ TEST(FieldRun, CaseRerunWritesTheRunOutputsWithTheBatteryRowsMetrics) {
 // Issue 10's goal on the test suite's reduced battery: AFTC with the scenario defaults (the robust
 // profile) succeeds on every feasible case; a failure prints the case and its rerun command.
 TEST(FieldRun, AftcWithTheScenarioDefaultsSucceedsOnTheWholeReducedBattery) {
+  // The shipped battery without the full CyberShip II, on which robust AFTC fails most cases
+  // (docs/field.md, "Results of the shipped build"; issue 10 stays open for it): its runs are
+  // the slowest of the battery and are not held to the goal, so they are not run here.
+  std::string text = shipped_scenario_text(kDefaultFieldBattery);
+  const std::string line = "    - {preset: cybership2, speed: 0.3,";
+  const auto at = text.find(line);
+  ASSERT_NE(at, std::string::npos);
+  text.erase(at, text.find('\n', at) + 1 - at);
+  const fs::path file = scratch_dir("field_goal") / "battery.yaml";
+  write_text(file, text);
   FieldOptions o;
+  o.battery = file.string();
   o.controllers = {"aftc"};
   o.stride = kReducedStride;
   o.threads = 2;
   const FieldResult r = run_field(o);
   ASSERT_TRUE(r.complete);
-  // The full CyberShip II is judged by the battery but not held to the goal here: robust AFTC
-  // fails most of its cases (docs/field.md, "The full CyberShip II"; issue 10 stays open for it).
-  const std::size_t cybership2 = [&] {
-    for (std::size_t v = 0; v < r.spec.vessels.size(); ++v)
-      if (r.spec.vessels[v].preset == "cybership2") return v;
-    return r.spec.vessels.size();
-  }();
+  ASSERT_EQ(r.spec.vessels.size(), vessel_presets().size() - 1);
   std::uint64_t feasible = 0, succeeded = 0;
   for (std::size_t i = 0; i < r.cases.size(); ++i) {
     if (!r.cases[i].feasible()) continue;
-    if (r.cases[i].at[static_cast<std::size_t>(FieldAxis::vessel)] == cybership2) continue;
     ++feasible;
     const FieldRun& run = r.runs[i];
     succeeded += run.success();
