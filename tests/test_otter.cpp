@@ -294,3 +294,49 @@ TEST(OtterClosedLoop, SaturationIsTheCommandOutsideTheAchievableSetNotThePropell
   ASSERT_EQ(flat_out.status, RunStatus::ok) << flat_out.reason;
   EXPECT_GT(flat_out.metrics.saturated_fraction_tail_tau_u, 0.9);
 }
+
+TEST(OtterPropellers, RateLimitedStepFollowsTheAnalyticRamp) {
+  // A step of the command from 0 to n_max (and to n_min) with |n'| <= L: the shaft ramps at L
+  // while the lag asks for more, (n_c - n) / T_n > L, i.e. up to n_max - L T_n at
+  // t1 = n_max / L - T_n, then follows the lag: n = n_max - L T_n exp(-(t - t1) / T_n). With a
+  // short lag (T_n -> 0) that is the pure rate limit: linear, reaching n_max at n_max / L.
+  for (const double T_n : {0.1, 1e-3}) {
+    for (const bool up : {true, false}) {
+      SCOPED_TRACE(testing::Message() << "T_n " << T_n << (up ? " up" : " down"));
+      OtterParams p;
+      p.propeller_time_constant = T_n;
+      p.propeller_rate_limit = 150.0;  // rad/s^2
+      const OtterModel m = make_otter_model(p);
+      const double L = p.propeller_rate_limit, target = up ? m.n_max : m.n_min;
+      const double sign = up ? 1.0 : -1.0, t1 = std::abs(target) / L - T_n;
+      const double h = T_n * 0.01;
+      OtterState s;
+      double worst = 0.0;
+      const long steps = std::lround((t1 + 5.0 * T_n) / h);
+      for (long k = 1; k <= steps; ++k) {
+        s = run(m, target, target, h, h, s);
+        const double t = k * h;
+        const double analytic =
+            t <= t1 ? sign * L * t : target - sign * L * T_n * std::exp(-(t - t1) / T_n);
+        worst = std::max(worst, std::abs(s.n[0] - analytic));
+        ASSERT_EQ(s.n[0], s.n[1]);
+      }
+      // RK4 is exact on the ramp and loses its order for the one step across the clamp's kink:
+      // measured 2e-5 rad/s (T_n = 0.1 s) and 4e-7 rad/s (T_n = 1e-3 s) at h = T_n / 100.
+      EXPECT_LT(worst, 1e-6 * std::abs(target));
+      if (T_n < 0.01) {  // the pure ramp: n_max reached at n_max / L to L T_n (0.15 rad/s)
+        OtterState r;
+        r = run(m, target, target, std::abs(target) / L, h, r);
+        EXPECT_NEAR(r.n[0], target, L * T_n);
+      }
+    }
+  }
+  // Without the key, no bound: the lag alone (n' = n_max / T_n = 1039 rad/s^2 at the step).
+  const OtterModel free = make_otter_model({});
+  EXPECT_TRUE(std::isinf(free.params.propeller_rate_limit));
+  OtterState s;
+  OtterState ds;
+  const double n[2] = {free.n_max, free.n_max};
+  otter_derivative(free, s, attitude_trig(s), n, 0.0, 0.0, {}, ds);
+  EXPECT_DOUBLE_EQ(ds.n[0], free.n_max / free.params.propeller_time_constant);
+}

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "coxswain/vessel/otter.hpp"
@@ -90,7 +91,7 @@ OtterState reference_derivative(const OtterModel& m, const OtterState& s, const 
   for (int i = 0; i < 2; ++i) {
     double rate =
         (std::clamp(n_cmd[i], m.n_min, m.n_max) - s.n[i]) / m.params.propeller_time_constant;
-    if (lim > 0.0) rate = std::clamp(rate, -lim, lim);
+    if (std::abs(rate) > lim) rate = std::copysign(lim, rate);
     ds.n[i] = rate;
   }
   return ds;
@@ -172,7 +173,7 @@ TEST(OtterDerivative, EqualsTheStraightforwardEvaluation) {
   for (int k = 0; k < 2003; ++k) {
     Sample x = random_sample(g);
     if (k % 4 == 1) x.current_speed = 0.0;
-    m.params.propeller_rate_limit = k % 3 == 0 ? 200.0 : 0.0;
+    m.params.propeller_rate_limit = k % 3 == 0 ? 200.0 : std::numeric_limits<double>::infinity();
     if (k == 2000) x.s.nu[5] = 0.0;
     if (k == 2001) x.s.nu[1] = x.s.nu[5] = 0.0;
     if (k == 2002) {

@@ -1,5 +1,6 @@
 #include "coxswain/scenario/parameter_docs.hpp"
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -16,6 +17,8 @@ class TableWriter {
     d.precision(12);
     if (is_auto(v))
       d << "auto";
+    else if (std::isinf(v))
+      d << "none";  // an optional bound, off unless given (Range::or_unlimited)
     else
       d << v;
     row(key, d.str(), unit && *unit ? unit : "-", range.describe(), doc);

@@ -361,13 +361,11 @@ inline void derivative(const OtterModel& m, double inv_Tn, const State& s, const
   ds.eta[4] = cf * q - sf * r;
   ds.eta[5] = a * inv_ct;
 
-  // Shaft dynamics: first-order lag towards the command, optionally rate limited.
+  // Shaft dynamics: first-order lag towards the command (PVS otter.py: n' = (n_c - n) / T_n),
+  // and a bound on the shaft acceleration |n'| <= propeller_rate_limit (ours: PVS and MSS have
+  // none; +infinity, the default, leaves the lag alone).
   const double lim = m.params.propeller_rate_limit;
-  for (int i = 0; i < 2; ++i) {
-    double rate = (n_c[i] - s.n[i]) * inv_Tn;
-    if (lim > 0.0) rate = std::clamp(rate, -lim, lim);
-    ds.n[i] = rate;
-  }
+  for (int i = 0; i < 2; ++i) ds.n[i] = std::clamp((n_c[i] - s.n[i]) * inv_Tn, -lim, lim);
 }
 
 }  // namespace

@@ -89,6 +89,15 @@ TEST_P(NoAllocation, ClosedLoopAfterSetUp) {
                     {"duration=50", "vessel.preset=cybership2", "controller.u_d=0.3",
                      "environment.disturbance.preset=none"}),
       GetParam());
+  // The 6-DOF Otter in a current, its propellers rate limited: allocation, shaft dynamics and
+  // the Otter's record columns add no allocation either.
+  SCOPED_TRACE("otter");
+  expect_no_allocation_in_loop(
+      default_scenario({"duration=50", "vessel.preset=otter", "controller.u_d=1.5",
+                        "initial_state.y=10", "initial_state.u=1.5",
+                        "vessel.otter.propeller_rate_limit=100", "environment.current.speed=0.3",
+                        "environment.current.direction_deg=90"}),
+      GetParam());
   // The sensor model on, every channel noisy, biased, delayed, with dropouts and an outage: its
   // delay lines are preallocated, so it adds no allocation either.
   SCOPED_TRACE("with sensors");

@@ -26,7 +26,8 @@ struct Range {
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
   bool lo_open = true, hi_open = true;
-  bool auto_ok = false;  // the value may be kAuto: derived at construction (robust gains)
+  bool auto_ok = false;       // the value may be kAuto: derived at construction (robust gains)
+  bool unlimited_ok = false;  // the value may be +infinity: no bound (or_unlimited())
 
   static Range any() { return {}; }
   static Range positive() { return {0.0, INFINITY, true, true}; }      // (0, inf)
@@ -42,8 +43,17 @@ struct Range {
     return r;
   }
 
+  /// The same interval, also admitting +infinity: the default of an optional bound that is off
+  /// unless given. A scenario cannot write it (numbers there are finite): it leaves the key out.
+  Range or_unlimited() const {
+    Range r = *this;
+    r.unlimited_ok = true;
+    return r;
+  }
+
   bool contains(double x) const {
     if (auto_ok && std::isnan(x)) return true;
+    if (unlimited_ok && x == std::numeric_limits<double>::infinity()) return true;
     if (!std::isfinite(x)) return false;
     const bool lo_ok = lo_open ? x > lo : x >= lo;
     const bool hi_ok = hi_open ? x < hi : x <= hi;

@@ -7,6 +7,8 @@
 // are those of Fossen (2021), Handbook, 2nd ed., chs. 3 (rigid body), 4 (hydrostatics) and 6 as
 // the two simulators apply
 // them (their comments name the chapters); docs/vessels.md says where this code differs.
+#include <limits>
+
 #include "coxswain/core/params.hpp"
 #include "coxswain/vessel/thrusters.hpp"
 #include "coxswain/vessel/vessel_model.hpp"
@@ -20,7 +22,8 @@ struct OtterParams {
   double payload_x = 0.05;     // m, payload position from the CO (midships, centreline, waterline)
   double payload_z = -0.35;    // m (z down: above the waterline)
   double propeller_time_constant = 0.1;  // s, n' = (n_c - n) / T_n
-  double propeller_rate_limit = 0.0;     // rad/s^2, |n'| bound; 0: none (as PVS)
+  // rad/s^2, bound on |n'|; none unless given (PVS and MSS have none)
+  double propeller_rate_limit = std::numeric_limits<double>::infinity();
 };
 
 template <class V>
@@ -33,8 +36,9 @@ void visit_params(V& v, OtterParams& p) {
            "payload position down (negative: above the waterline)");
   v.number("propeller_time_constant", p.propeller_time_constant, Range::positive(), "s",
            "first-order lag of the shaft speeds");
-  v.number("propeller_rate_limit", p.propeller_rate_limit, Range::nonnegative(), "rad/s^2",
-           "bound on the shaft acceleration; 0: none");
+  v.number(
+      "propeller_rate_limit", p.propeller_rate_limit, Range::positive().or_unlimited(), "rad/s^2",
+      "bound on the shaft acceleration abs(dn/dt) (1 rad/s^2 = 9.549 rpm/s); leave out for none");
 }
 
 /// What the derivative needs, computed once from OtterParams (make_otter_model()).
