@@ -190,11 +190,17 @@ TEST(OtterDerivative, EqualsTheStraightforwardEvaluation) {
 }
 
 TEST(OtterDerivative, Rk4StepEqualsTheStraightforwardStep) {
-  // The step also shifts the stages' sines and cosines by series instead of calling the library.
+  // The step also shifts the stages' sines and cosines by series instead of calling the library,
+  // hands the cross-flow split from stage to stage and leaves the current out in still water.
   const OtterModel m = make_otter_model({});
   std::mt19937_64 g(7);
   for (int k = 0; k < 1000; ++k) {
-    const Sample x = random_sample(g);
+    Sample x = random_sample(g);
+    if (k % 4 == 1) x.current_speed = 0.0;  // still water: the step leaves the current's terms out
+    if (k % 50 == 7) {  // the yaw rate changes sign within the step: the cross-flow split moves
+      x.s.nu[5] = k % 100 == 7 ? 1e-3 : -1e-3;
+      x.b[0].r = x.b[1].r = x.b[2].r = k % 100 == 7 ? -60.0 : 60.0;
+    }
     const double h = k % 2 ? 0.01 : 0.05;
     const CurrentVelocity c{x.current_speed, x.current_direction};
     const OtterState a = otter_rk4_step(m, x.s, x.n_cmd, c, h, x.b);

@@ -251,14 +251,17 @@ namespace {
 /// sums of the stations on either side of k (station_moments). k is found as the reference loop
 /// would classify the stations (the sign of v + x_i r, computed alike), so only the rounding
 /// differs from the loop (OtterDerivative.EqualsTheStraightforwardEvaluation).
-inline void crossflow_drag(const OtterModel& m, double v, double r, double& Yh, double& Nh) {
+/// k: on entry a guess of the split (the previous stage's, or -1 for none), on exit the split.
+inline void crossflow_drag(const OtterModel& m, double v, double r, int& k, double& Yh,
+                           double& Nh) {
   const int n = m.strips + 1;
   const double x0 = m.station_x0, dx = m.station_dx;
   // side(i): station i is on the k-or-later side (v + x_i r > 0 when r >= 0, <= 0 when r < 0).
   const bool rising = r >= 0.0;
   auto later = [&](int i) { return (v + (x0 + i * dx) * r > 0.0) == rising; };
-  int k;
-  if (r != 0.0) {
+  if (k >= 0 && k <= n) {
+    // the stages of a step move the crossing by a station at most: no division on their path
+  } else if (r != 0.0) {
     const double est = (-v / r - x0) * m.station_inv_dx;          // the zero crossing, in stations
     k = est >= 0.0 ? (est <= n ? static_cast<int>(est) : n) : 0;  // NaN: 0
   } else {
@@ -276,10 +279,13 @@ inline void crossflow_drag(const OtterModel& m, double v, double r, double& Yh, 
 /// otter_derivative() for commands n_c already clamped to the limits and inv_Tn = 1 / T_n: what
 /// stays the same for the four stages of a step is computed once by otter_rk4_step().
 /// State and Rates: OtterState, or the Stage of an RK4 step below (no zero initialisation).
-template <class State, class Rates>
+/// kCurrent false: in still water (current_north = current_east = 0), the current's terms left
+/// out (they are exact zeros there), so the velocities' rates do not wait for the heading's trig.
+/// k_split: crossflow_drag()'s guess and result.
+template <bool kCurrent, class State, class Rates>
 inline void derivative(const OtterModel& m, double inv_Tn, const State& s, const AttitudeTrig& tr,
                        const double n_c[2], double current_north, double current_east,
-                       const BodyForce& b, Rates& ds) {
+                       const BodyForce& b, int& k_split, Rates& ds) {
   // The craft is symmetric about its centreline plane: rg, rp have no y component and Ig no
   // xy, yz products (make_otter_model), so M and its inverse split into the longitudinal
   // block (u, w, q) and the lateral one (v, p, r), and the cross products below are written
@@ -287,8 +293,8 @@ inline void derivative(const OtterModel& m, double inv_Tn, const State& s, const
   const double* nu = s.nu;
   // Current in BODY (irrotational, constant in NED), relative velocity and the acceleration of
   // the current's body components as the craft turns (PVS: Dnu_c = [r v_c, -r u_c, 0, ...]).
-  const double u_c = current_north * tr.cpsi + current_east * tr.spsi;
-  const double v_c = -current_north * tr.spsi + current_east * tr.cpsi;
+  const double u_c = kCurrent ? current_north * tr.cpsi + current_east * tr.spsi : 0.0;
+  const double v_c = kCurrent ? -current_north * tr.spsi + current_east * tr.cpsi : 0.0;
   const double ur = nu[0] - u_c, vr = nu[1] - v_c, wr = nu[2];
   const double p = nu[3], q = nu[4], r = nu[5];  // angular velocity, relative and absolute
   const double xg = m.rg[0], zg = m.rg[2], mt = m.m_total;
@@ -316,7 +322,7 @@ inline void derivative(const OtterModel& m, double inv_Tn, const State& s, const
   const double l1 = -m.lever, l2 = m.lever;
 
   double Yh, Nh;
-  crossflow_drag(m, vr, r, Yh, Nh);
+  crossflow_drag(m, vr, r, k_split, Yh, Nh);
 
   // Restoring forces G eta of the pontoons, G = H(r_cf)^T diag(0, 0, G33, G44, G55, 0) H(r_cf)
   // with the centre of flotation at x = lcf: heave and pitch coupled through lcf.
@@ -341,10 +347,14 @@ inline void derivative(const OtterModel& m, double inv_Tn, const State& s, const
 
   // nu' = M^-1 sum, block by block, plus the current's apparent acceleration.
   const double(*Mi)[6] = m.Minv;
-  ds.nu[0] = Mi[0][0] * sum[0] + Mi[0][2] * sum[2] + Mi[0][4] * sum[4] + r * v_c;
+  ds.nu[0] = Mi[0][0] * sum[0] + Mi[0][2] * sum[2] + Mi[0][4] * sum[4];
   ds.nu[2] = Mi[2][0] * sum[0] + Mi[2][2] * sum[2] + Mi[2][4] * sum[4];
   ds.nu[4] = Mi[4][0] * sum[0] + Mi[4][2] * sum[2] + Mi[4][4] * sum[4];
-  ds.nu[1] = Mi[1][1] * sum[1] + Mi[1][3] * sum[3] + Mi[1][5] * sum[5] - r * u_c;
+  ds.nu[1] = Mi[1][1] * sum[1] + Mi[1][3] * sum[3] + Mi[1][5] * sum[5];
+  if constexpr (kCurrent) {
+    ds.nu[0] += r * v_c;
+    ds.nu[1] -= r * u_c;
+  }
   ds.nu[3] = Mi[3][1] * sum[1] + Mi[3][3] * sum[3] + Mi[3][5] * sum[5];
   ds.nu[5] = Mi[5][1] * sum[1] + Mi[5][3] * sum[3] + Mi[5][5] * sum[5];
 
@@ -375,8 +385,12 @@ void otter_derivative(const OtterModel& m, const OtterState& s, const AttitudeTr
                       const BodyForce& b, OtterState& ds) {
   const double n_c[2] = {std::clamp(n_cmd[0], m.n_min, m.n_max),
                          std::clamp(n_cmd[1], m.n_min, m.n_max)};
-  derivative(m, 1.0 / m.params.propeller_time_constant, s, tr, n_c, current_north, current_east, b,
-             ds);
+  const double inv_Tn = 1.0 / m.params.propeller_time_constant;
+  int k = -1;
+  if (current_north == 0.0 && current_east == 0.0)
+    derivative<false>(m, inv_Tn, s, tr, n_c, 0.0, 0.0, b, k, ds);
+  else
+    derivative<true>(m, inv_Tn, s, tr, n_c, current_north, current_east, b, k, ds);
 }
 
 namespace {
@@ -434,6 +448,29 @@ AttitudeTrig shifted(const AttitudeTrig& t, const Stage& x, double a, const Stag
   return o;
 }
 
+/// The classical RK4 step of otter_rk4_step(), the current's terms kept or not (derivative()).
+template <bool kCurrent>
+OtterState rk4(const OtterModel& m, double inv_Tn, const OtterState& s, const AttitudeTrig& t1,
+               const double n_c[2], double cn, double ce, const BodyForce b[3], double dt) {
+  Stage k1, k2, k3, k4;
+  int split = -1;  // the cross-flow split, handed from stage to stage
+  derivative<kCurrent>(m, inv_Tn, s, t1, n_c, cn, ce, b[0], split, k1);
+  const Stage x2 = axpy(s, 0.5 * dt, k1);
+  derivative<kCurrent>(m, inv_Tn, x2, shifted(t1, x2, 0.5 * dt, k1), n_c, cn, ce, b[1], split, k2);
+  const Stage x3 = axpy(s, 0.5 * dt, k2);
+  derivative<kCurrent>(m, inv_Tn, x3, shifted(t1, x3, 0.5 * dt, k2), n_c, cn, ce, b[1], split, k3);
+  const Stage x4 = axpy(s, dt, k3);
+  derivative<kCurrent>(m, inv_Tn, x4, shifted(t1, x4, dt, k3), n_c, cn, ce, b[2], split, k4);
+  const double w = dt / 6.0;
+  OtterState r;
+  for (int i = 0; i < 6; ++i) {
+    r.eta[i] = s.eta[i] + w * (k1.eta[i] + 2.0 * (k2.eta[i] + k3.eta[i]) + k4.eta[i]);
+    r.nu[i] = s.nu[i] + w * (k1.nu[i] + 2.0 * (k2.nu[i] + k3.nu[i]) + k4.nu[i]);
+  }
+  for (int i = 0; i < 2; ++i) r.n[i] = s.n[i] + w * (k1.n[i] + 2.0 * (k2.n[i] + k3.n[i]) + k4.n[i]);
+  return r;
+}
+
 }  // namespace
 
 OtterState otter_rk4_step(const OtterModel& m, const OtterState& s, const double n_cmd[2],
@@ -449,22 +486,8 @@ OtterState otter_rk4_step(const OtterModel& m, const OtterState& s, const double
                          std::clamp(n_cmd[1], m.n_min, m.n_max)};
   const double inv_Tn = 1.0 / m.params.propeller_time_constant;
   const AttitudeTrig t1 = attitude_trig(s);
-  Stage k1, k2, k3, k4;
-  derivative(m, inv_Tn, s, t1, n_c, cn, ce, b[0], k1);
-  const Stage x2 = axpy(s, 0.5 * dt, k1);
-  derivative(m, inv_Tn, x2, shifted(t1, x2, 0.5 * dt, k1), n_c, cn, ce, b[1], k2);
-  const Stage x3 = axpy(s, 0.5 * dt, k2);
-  derivative(m, inv_Tn, x3, shifted(t1, x3, 0.5 * dt, k2), n_c, cn, ce, b[1], k3);
-  const Stage x4 = axpy(s, dt, k3);
-  derivative(m, inv_Tn, x4, shifted(t1, x4, dt, k3), n_c, cn, ce, b[2], k4);
-  const double w = dt / 6.0;
-  OtterState r;
-  for (int i = 0; i < 6; ++i) {
-    r.eta[i] = s.eta[i] + w * (k1.eta[i] + 2.0 * (k2.eta[i] + k3.eta[i]) + k4.eta[i]);
-    r.nu[i] = s.nu[i] + w * (k1.nu[i] + 2.0 * (k2.nu[i] + k3.nu[i]) + k4.nu[i]);
-  }
-  for (int i = 0; i < 2; ++i) r.n[i] = s.n[i] + w * (k1.n[i] + 2.0 * (k2.n[i] + k3.n[i]) + k4.n[i]);
-  return r;
+  return cn == 0.0 && ce == 0.0 ? rk4<false>(m, inv_Tn, s, t1, n_c, cn, ce, b, dt)
+                                : rk4<true>(m, inv_Tn, s, t1, n_c, cn, ce, b, dt);
 }
 
 double otter_kinetic_energy(const OtterModel& m, const OtterState& s) {
