@@ -64,6 +64,16 @@ TEST(ScenarioKeys, ListTheFileTheOverridesAndTheDefaults) {
   EXPECT_EQ(keys.count("path.radius"), 0u);
 }
 
+TEST(ScenarioKeys, FreeTextKeysTakeTheValueAsWritten) {
+  // "--set description=TEXT" with ": " or "[" in TEXT is a sentence, not a YAML map or list.
+  const Scenario s = load_scenario("paper/straight-weak",
+                                   {"description=Harbour run: 0.3 m/s, [trial 2]", "name=a: b"});
+  EXPECT_EQ(s.description, "Harbour run: 0.3 m/s, [trial 2]");
+  EXPECT_EQ(s.name, "a: b");
+  // Other keys still parse their value: a map where a number belongs is an error at the key.
+  EXPECT_THROW(load_scenario("paper/straight-weak", {"duration=a: b"}), ScenarioError);
+}
+
 TEST(ScenarioKeys, SettingEveryKeyToItsValueChangesNothing) {
   // Round trip over every shipped scenario: the listed values, given back as --set overrides,
   // load to the same list (numbers exactly: shortest round-trip text).

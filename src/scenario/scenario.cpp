@@ -44,13 +44,16 @@ std::string apply_override(YAML::Node root, const std::string& assignment, std::
       return "--set '" + assignment + "': empty component in key path '" + key + "'";
     parts.push_back(part);
   }
+  const std::string raw = assignment.substr(eq + 1);
   YAML::Node value;
   try {
-    value = YAML::Load(assignment.substr(eq + 1));
+    value = YAML::Load(raw);
   } catch (const YAML::Exception&) {
-    value = YAML::Node(assignment.substr(eq + 1));
+    value = YAML::Node(raw);
   }
-  if (!value.IsDefined() || value.IsNull()) value = YAML::Node(assignment.substr(eq + 1));
+  // The free-text keys take the value as written: "a: b" is a sentence there, not a map.
+  const bool text_key = key == "name" || key == "description";
+  if (text_key || !value.IsDefined() || value.IsNull()) value = YAML::Node(raw);
   YAML::Node node = root;
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const std::string& p = parts[i];
