@@ -217,7 +217,7 @@ TEST(AftcRobustGuidance, SideslipFilterEndsTheOttersYawLimitCycle) {
   // The Otter at 0.75 m/s (half its nominal speed) on a line 10 m off: its sway answers the yaw
   // rate within about a second (m22 / d22 = 1 s), and the raw measured sideslip closes a loop
   // psi -> v -> psi_d -> r_d through the differentiator that the propellers' lag turns into a
-  // yaw limit cycle of about 2.5 s with both propellers swinging over their range. Low-passed
+  // yaw limit cycle of about 1.25 s with both propellers swinging over their range. Low-passed
   // over 0.1 Delta / u_d the compensation keeps the steady sideslip and the cycle is gone.
   const auto run = [](const std::string& keys) {
     return run_scenario(
