@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -366,4 +368,29 @@ TEST(Tune, TheVesselExamplesStartFromTheDerivedGains) {
       EXPECT_EQ(spec.parameters[i].start, derived[i].second) << name << " " << derived[i].first;
     }
   }
+}
+
+TEST(Tune, AnAutoGainOutsideTheBoundsStartsMidRange) {
+  // The CyberShip II example with k_psi bounded to [5, 10]: its rule's 0.38 is outside, so the
+  // start is the geometric middle sqrt(50); the other gains keep their rules' values.
+  const fs::path src = fs::path(COXSWAIN_SOURCE_DIR) / "examples" / "tune";
+  const fs::path dir = scratch_dir("tune_auto_start");
+  const auto read_text = [](const fs::path& f) {
+    std::ifstream in(f);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  std::string text = read_text(src / "cybership2-circle.tune.yaml");
+  const std::string from = "{key: controller.aftc.k_psi, min: 0.05, max: 10, scale: log}";
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, from.size(), "{key: controller.aftc.k_psi, min: 5, max: 10, scale: log}");
+  write_text(dir / "spec.yaml", text);
+  write_text(dir / "cybership2-circle.yaml", read_text(src / "cybership2-circle.yaml"));
+  const TuneSpec spec = read_tune_spec((dir / "spec.yaml").string());
+  const Scenario s = load_scenario_file((dir / "cybership2-circle.yaml").string());
+  const AftcParams p = resolve_aftc_params(s.controller.aftc, controller_context(s));
+  ASSERT_LT(p.k_psi, 5.0);
+  EXPECT_EQ(spec.parameters.at(1).key, "controller.aftc.k_psi");
+  EXPECT_DOUBLE_EQ(spec.parameters.at(1).start, std::sqrt(50.0));
+  EXPECT_EQ(spec.parameters.at(0).start, p.Delta);
 }

@@ -236,7 +236,25 @@ ordered_json resolved_aftc_json(const Scenario& s) {
   return j;
 }
 
+/// Finds one numeric key among the visited parameters.
+struct NumberFinder {
+  const std::string& name;
+  double value = std::numeric_limits<double>::quiet_NaN();
+  void number(const char* k, double& x, Range, const char*, const char*) {
+    if (name == k) value = x;
+  }
+  void flag(const char*, bool&, const char*) {}
+  void choice(const char*, std::string&, std::initializer_list<const char*>, const char*) {}
+};
+
 }  // namespace
+
+double resolved_aftc_number(const Scenario& s, const std::string& name) {
+  NumberFinder f{name};
+  AftcParams p = resolve_aftc_params(s.controller.aftc, controller_context(s));
+  visit_params(f, p);
+  return f.value;
+}
 
 std::string summary_json(const Scenario& s, const RunArtifacts& run) {
   ordered_json j;

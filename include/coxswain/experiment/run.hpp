@@ -28,6 +28,11 @@ inline constexpr const char* kWarningPathFit = "path_fit";    // path_fit_warnin
 /// never did). It is the message of a faulted run.
 std::string fault_warning(const RunResult& r);
 
+/// The value AFTC runs with for its numeric key `name` (controller.aftc.<name>) in scenario `s`:
+/// the scenario's number, or the rule's when it is `auto` (resolve_aftc_params, as summary.json's
+/// aftc_resolved). NaN when `name` is not a numeric AFTC key.
+double resolved_aftc_number(const Scenario& s, const std::string& name);
+
 /// Runs `s` under `controller_type` (the scenario's own if empty). With `out_dir` not empty,
 /// writes out_dir/timeseries.csv and out_dir/summary.json (atomically; the directory must exist;
 /// summary.json last, so that when present it describes the CSV beside it). Fills `warnings`

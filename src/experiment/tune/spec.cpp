@@ -13,6 +13,7 @@
 #include "../campaign/plan.hpp"
 #include "../campaign/random.hpp"
 #include "../campaign/section.hpp"
+#include "coxswain/experiment/run.hpp"
 #include "coxswain/experiment/tune.hpp"
 
 namespace coxswain {
@@ -305,10 +306,17 @@ void read_parameters(const YAML::Node& n, const std::vector<Scenario>& loaded, T
     p.min = min;
     p.max = max;
     if (std::isnan(start)) {
+      const std::string aftc = "controller.aftc.";
+      const double middle = p.log ? std::sqrt(min * max) : min + (max - min) / 2;
       if (k->kind == ScenarioKey::Kind::number && std::isfinite(k->number)) {
         start = k->number;
-      } else {  // "auto" (a number left to its rule) or a text: no number to start from
-        start = p.log ? std::sqrt(min * max) : min + (max - min) / 2;
+      } else if (p.key.compare(0, aftc.size(), aftc) == 0) {
+        // An AFTC gain left at `auto` starts where its rule puts it for the first scenario's
+        // vessel (docs/equations.md, "Gains from the vessel"), or mid-range if that is outside.
+        start = resolved_aftc_number(loaded.front(), p.key.substr(aftc.size()));
+        if (!(start >= min && start <= max)) start = middle;
+      } else {  // a text: no number to start from
+        start = middle;
       }
     }
     if (!(start >= min && start <= max)) {
