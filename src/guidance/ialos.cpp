@@ -71,8 +71,11 @@ void Ialos::advance(const IalosOutput& out, double h, bool freeze_beta) {
       s_.beta_m_filtered = out.beta_m_raw;
       s_.beta_m_started = true;
     } else {
-      const double a = 1.0 - std::exp(-h / p_.sideslip_filter_time);
-      s_.beta_m_filtered += a * (out.beta_m_raw - s_.beta_m_filtered);
+      if (h != filter_h_) {  // the period is fixed in a run: exp() once, not every period
+        filter_h_ = h;
+        filter_a_ = 1.0 - std::exp(-h / p_.sideslip_filter_time);
+      }
+      s_.beta_m_filtered += filter_a_ * (out.beta_m_raw - s_.beta_m_filtered);
     }
   }
 }

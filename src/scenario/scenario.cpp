@@ -226,11 +226,7 @@ void read_vessel(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
   }
   {
     MapReader dev(r.node("deviation"), "vessel.deviation", ctx);
-    ModelDeviation& d = s.truth.deviation;
-    const Range above_minus_one = Range::above(-1.0);
-    dev.number("k_u", d.k_u, above_minus_one, "-", "surge: f_bar_u = (1 + k_u) f_u");
-    dev.number("k_v", d.k_v, above_minus_one, "-", "sway: f_bar_v = (1 + k_v) f_v");
-    dev.number("k_r", d.k_r, above_minus_one, "-", "yaw: f_bar_r = (1 + k_r) f_r");
+    visit_params(dev, s.truth.deviation);
     dev.finish();
   }
   r.finish();

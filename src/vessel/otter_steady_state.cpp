@@ -118,7 +118,7 @@ SteadyTurn otter_steady_turn(const OtterModel& m, double u, double kappa) {
   out.v = x[0];
   out.r = s.nu[5];
   out.beta = std::atan2(out.v, out.u);
-  if (!(std::abs(out.beta) < 80.0 * 3.14159265358979323846 / 180.0)) return out;
+  if (!(std::abs(out.beta) < kSteadyTurnMaxSideslip)) return out;
   out.exists = true;
   out.tau_u = x[6];
   out.tau_r = x[7];

@@ -67,7 +67,7 @@ SteadyTurn steady_turn(const VesselParams& p, const ManeuveringTerms& t, double 
   // Scan outwards from v = 0 on both sides at once over sideslips up to 80 degrees: the first
   // bracket with a sign change holds the root nearest the straight run.
   const int n = 4000;
-  const double dv = std::abs(u) * std::tan(80.0 * 3.14159265358979323846 / 180.0) / n;
+  const double dv = std::abs(u) * std::tan(kSteadyTurnMaxSideslip) / n;
   const double g0 = g(0.0);
   bool found = g0 == 0.0;
   double best = 0.0;

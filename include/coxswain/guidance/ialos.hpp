@@ -82,6 +82,7 @@ class Ialos {
   Path path_;
   IalosParams p_;
   IalosState s_;
+  double filter_h_ = 0.0, filter_a_ = 0.0;  // the sideslip filter's 1 - exp(-h / T) for h
 };
 
 }  // namespace coxswain

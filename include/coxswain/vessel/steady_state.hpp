@@ -6,12 +6,17 @@
 #include <string>
 #include <vector>
 
+#include "coxswain/core/math.hpp"
 #include "coxswain/core/types.hpp"
 #include "coxswain/vessel/maneuvering_model.hpp"
 #include "coxswain/vessel/thrusters.hpp"
 #include "coxswain/vessel/vessel_model.hpp"
 
 namespace coxswain {
+
+/// The largest sideslip a steady turn is searched at (80 degrees, rad): beyond it the craft
+/// moves sideways rather than along its heading, and no feasibility check would accept it.
+inline constexpr double kSteadyTurnMaxSideslip = 80.0 * kPi / 180.0;
 
 /// A steady turn: constant body velocities (u, v, r) with r = kappa U, U = sqrt(u^2 + v^2), so
 /// that the vessel runs along a circle of curvature kappa at surge speed u.

@@ -1,6 +1,7 @@
 #pragma once
 #include <cmath>
 
+#include "coxswain/core/params.hpp"
 #include "coxswain/core/types.hpp"
 
 namespace coxswain {
@@ -23,6 +24,15 @@ struct ModelDeviation {
   double k_v = 0.0;
   double k_r = 0.0;
 };
+
+/// The scenario keys of the deviation (vessel.deviation.<key>; a field battery's vessel lines).
+template <class V>
+void visit_params(V& v, ModelDeviation& d) {
+  const Range above_minus_one = Range::above(-1.0);
+  v.number("k_u", d.k_u, above_minus_one, "-", "surge: f_bar_u = (1 + k_u) f_u");
+  v.number("k_v", d.k_v, above_minus_one, "-", "sway: f_bar_v = (1 + k_v) f_v");
+  v.number("k_r", d.k_r, above_minus_one, "-", "yaw: f_bar_r = (1 + k_r) f_r");
+}
 
 /// Actuator limits of eq. (6), possibly asymmetric: tau_min < 0 < tau_max is not required,
 /// only min < max. N for surge, N m for yaw.

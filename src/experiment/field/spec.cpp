@@ -129,10 +129,7 @@ void read_vessels(MapReader& f, FieldSpec& spec) {
                 } else {
                   MapReader d(v.node("deviation"), kp + ".deviation", ctx);
                   ModelDeviation dev;
-                  const Range above_minus_one = Range::above(-1.0);
-                  d.number("k_u", dev.k_u, above_minus_one, "-", "surge deviation");
-                  d.number("k_v", dev.k_v, above_minus_one, "-", "sway deviation");
-                  d.number("k_r", dev.k_r, above_minus_one, "-", "yaw deviation");
+                  visit_params(d, dev);
                   d.finish();
                   vessel.deviation = dev;
                 }
