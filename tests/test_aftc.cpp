@@ -352,6 +352,7 @@ TEST(AftcParams, KeysAreThePaperNames) {
                                              "beta_settle_time",
                                              "sideslip_compensation",
                                              "sideslip_filter_time",
+                                             "sideslip_preview_time",
                                              "cross_term_length",
                                              "r_d_max",
                                              "nn_gain_max_r",

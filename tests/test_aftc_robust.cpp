@@ -90,9 +90,9 @@ TEST(AftcProfiles, PaperProfileResolvesToSec611Values) {
   EXPECT_EQ(p.fcdo.d_bar[2], 7.0);
   EXPECT_EQ(p.fcdo.boundary_layer, 0.0);
   EXPECT_EQ(p.fcdo.power_layer_slope, 0.0);
-  for (double x :
-       {p.beta_hat_max, p.beta_settle_time, p.sideslip_filter_time, p.cross_term_length, p.r_d_max,
-        p.Theta_r_max, p.Theta_u_max, p.nn_gain_max_r, p.nn_gain_max_u, p.turn_slowdown})
+  for (double x : {p.beta_hat_max, p.beta_settle_time, p.sideslip_filter_time,
+                   p.sideslip_preview_time, p.cross_term_length, p.r_d_max, p.Theta_r_max,
+                   p.Theta_u_max, p.nn_gain_max_r, p.nn_gain_max_u, p.turn_slowdown})
     EXPECT_EQ(x, 0.0);
   for (const std::string& s :
        {p.beta_windup_guard, p.sideslip_compensation, p.conditional_adaptation, p.fcdo_power_layer})

@@ -243,6 +243,7 @@ class ControllerContext:
     @staticmethod
     def from_scenario(scenario: Scenario, controller: str = "") -> ControllerContext: ...
     nominal: VesselParams
+    nominal_terms: dict[str, float]
     limits: ActuatorLimits
     control_period: float
     u_d: float

@@ -104,6 +104,15 @@ void bind_controllers(py::module_& m) {
           py::arg("scenario"), py::arg("controller") = "",
           "The context the scenario gives its controller (or the named controller type).")
       .def_readwrite("nominal", &ControllerContext::nominal, "nominal model (VesselParams)")
+      .def_property(
+          "nominal_terms", [](const ControllerContext& c) { return params_dict(c.nominal_terms); },
+          [](ControllerContext& c, const py::object& terms) {
+            // validated as a scenario's vessel keys (m23, d23, d22_v, ...): same ranges, messages
+            c.nominal_terms =
+                defaults_with("vessel", terms, "<ControllerContext nominal_terms>").truth.terms;
+          },
+          "the nominal model's coupled and nonlinear terms as {key: value} (vessel.m23, "
+          "vessel.d23, ...; all 0 for a diagonal vessel): robust AFTC's rules read them")
       .def_readwrite("limits", &ControllerContext::limits, "actuator limits (ActuatorLimits)")
       .def_readwrite("control_period", &ControllerContext::control_period, "h (s)")
       .def_readwrite("u_d", &ControllerContext::u_d, "desired surge speed (m/s)")

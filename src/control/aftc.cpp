@@ -29,6 +29,21 @@ bool finite(const AftcState& s) {
          finite(s.Theta_u_hat) && finite(s.zeta_r) && finite(s.zeta_u);
 }
 
+IalosParams ialos_params(const AftcParams& p, const ControllerContext& ctx) {
+  const bool model = p.sideslip_compensation == "model";
+  return {p.Delta,
+          p.k_beta,
+          p.k_s,
+          p.beta_hat_max,
+          switch_on(p.sideslip_compensation) || model,
+          0.5 * ctx.u_d,
+          p.sideslip_filter_time,
+          model,
+          p.sideslip_preview_time,
+          ctx.nominal,
+          ctx.nominal_terms};
+}
+
 AuxiliaryParams aux_params(double k1, double k0, double eps, bool finite_time) {
   return {k1, finite_time ? k0 : 0.0, eps};  // ablation: linear system drops the k_zeta0 term
 }
@@ -48,9 +63,7 @@ AftcController::AftcController(ControllerContext ctx, AftcParams params)
       beta_source_(params_.beta_source == "measured" ? BetaSource::measured : BetaSource::estimate),
       differentiator_(params_.differentiator == "first_order" ? Differentiator::first_order
                                                               : Differentiator::td),
-      ialos_(ctx_.path, IalosParams{params_.Delta, params_.k_beta, params_.k_s,
-                                    params_.beta_hat_max, switch_on(params_.sideslip_compensation),
-                                    0.5 * ctx_.u_d, params_.sideslip_filter_time}),
+      ialos_(ctx_.path, ialos_params(params_, ctx_)),
       td3_(params_.td3),
       td2_(params_.td2),
       psi_filter_(params_.filter_time_constant),
@@ -92,6 +105,7 @@ AftcController::AftcController(ControllerContext ctx, AftcParams params)
   if (!(h * params_.sigma_r <= 1.0)) throw std::invalid_argument("sigma_r must be <= 1 / h");
   if (!(h * params_.sigma_u <= 1.0)) throw std::invalid_argument("sigma_u must be <= 1 / h");
   beta_guard_ = switch_on(params_.beta_windup_guard);
+  model_sideslip_ = params_.sideslip_compensation == "model" && params_.use_fcdo;
   los_ = params_.guidance_law == "los";
   if (!los_ && params_.guidance_law != "ialos")
     throw std::invalid_argument("guidance_law must be ialos or los");
@@ -130,9 +144,10 @@ void AftcController::restore(const AftcState& s) {
   zeta_u_.set_state(s.zeta_u);
 }
 
-void AftcController::front_end(const Measurement& m, AftcStep& st) const {
-  const IalosOutput& g = st.guidance = ialos_.evaluate(m);                      // eqs. (7)-(19)
+void AftcController::front_end(const Measurement& m, AftcStep& st, bool observe_side_force) const {
   st.fcdo = params_.use_fcdo ? fcdo_.estimate(m.u, m.v, m.r) : FcdoEstimate{};  // eq. (29)
+  st.side_force = observe_side_force ? external_side_force(m, st.fcdo) : 0.0;
+  const IalosOutput& g = st.guidance = ialos_.evaluate(m, st.side_force);
 
   // eq. (34) with the raw psi_d; the TD supplies only its derivatives (docs/equations.md).
   st.psi_tilde = wrap_to_pi(m.psi - g.psi_d);
@@ -153,6 +168,24 @@ void AftcController::front_end(const Measurement& m, AftcStep& st) const {
   if (Lambda > 0.0) st.vartheta /= Lambda * Lambda + g.y_e * g.y_e;
 }
 
+double AftcController::external_side_force(const Measurement& m, const FcdoEstimate& e) const {
+  if (!model_sideslip_) return 0.0;
+  // The FCDO's lumped sway force d_v, eq. (29), holds what the diagonal nominal model leaves out
+  // besides the external force b_v. The sway row of the full model, m22 v' + m23 r' = n_v + b_v,
+  // against the observer's m22 v' = m22 f_v + d_v: b_v = d_v - (n_v - m22 f_v) + m23 r', with n
+  // = M f of the nominal terms and r' the observer's own yaw acceleration f_r + (tau_r + d_r) /
+  // m33 (tau_r the last applied moment). Without m23 r' the yaw loop's fast motion would come
+  // back through the compensation into psi_d.
+  const VesselParams& M = ctx_.nominal;
+  const ManeuveringTerms& t = ctx_.nominal_terms;
+  const NominalAccel full = maneuvering_accel(M, t, m.u, m.v, m.r);
+  const NominalAccel diag = nominal_accel(M, m.u, m.v, m.r);
+  const double n_v = M.m22 * full.f_v + t.m23 * full.f_r;
+  const double tau_r = last_.command.tau_r + last_.delta_tau.tau_r;
+  const double r_dot = diag.f_r + (tau_r + e.d_hat.r) / M.m33;
+  return e.d_hat.v - (n_v - M.m22 * diag.f_v) + t.m23 * r_dot;
+}
+
 void AftcController::reset(const Measurement& m) {
   fault_ = false;
   Measurement m0 = m;
@@ -164,7 +197,7 @@ void AftcController::reset(const Measurement& m) {
   const double beta_hat0 = los_ ? 0.0 : params_.beta_hat0;
   ialos_.reset(initial_theta(ctx_.path, m0.x, m0.y), beta_hat0, m0.psi);
   AftcStep st;
-  front_end(m0, st);
+  front_end(m0, st, false);  // no side force yet: the observer is reset below
   ialos_.reset(st.guidance.theta, beta_hat0, st.guidance.psi_d_unwrapped);
   td3_.reset(st.guidance.psi_d_unwrapped);  // at rest on the first psi_d
   psi_filter_.reset(st.guidance.psi_d_unwrapped);

@@ -6,6 +6,7 @@
 
 #include "coxswain/control/aftc.hpp"
 #include "coxswain/path/path.hpp"
+#include "coxswain/vessel/steady_state.hpp"
 
 namespace coxswain {
 namespace {
@@ -28,6 +29,25 @@ double half_range(double lo, double hi) {
   return 0.5 * (hi - lo);
 }
 
+/// The yaw rate of the nominal model's steady turn at surge speed u whose sideslip is beta:
+/// tan(beta) d22 / m11 from eq. (4)'s sway balance for a diagonal model (exactly), else the
+/// curvature found by bisection on steady_turn_sway() (steady_state.hpp) times U.
+double yaw_rate_at_sideslip(const VesselParams& M, const ManeuveringTerms& t, double u,
+                            double beta) {
+  if (t.diagonal()) return std::tan(beta) * M.d22 / M.m11;
+  const double v_target = u * std::tan(beta);
+  const auto sway = [&](double kappa) {
+    return std::abs(steady_turn_sway(M, t, u, kappa, 2.0 * v_target, 0.0, 60));
+  };
+  double lo = 0.0, hi = std::tan(beta) * M.d22 / (M.m11 * u);  // the diagonal model's curvature
+  for (int i = 0; i < 60 && sway(hi) < v_target; ++i) hi *= 2.0;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (sway(mid) < v_target ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi) * std::hypot(u, v_target);
+}
+
 void paper_values(AftcParams& p) {  // Sec. 6.1.1 and docs/equations.md's choices
   rule(p.k_beta, 6.0);
   rule(p.Delta, 10.0);
@@ -42,8 +62,8 @@ void paper_values(AftcParams& p) {  // Sec. 6.1.1 and docs/equations.md's choice
   rule(p.fcdo.d_bar[2], 7.0);
   rule(p.fcdo.boundary_layer, 0.0);
   for (double* x : {&p.beta_hat_max, &p.beta_settle_time, &p.sideslip_filter_time,
-                    &p.cross_term_length, &p.r_d_max, &p.Theta_r_max, &p.Theta_u_max,
-                    &p.nn_gain_max_r, &p.nn_gain_max_u, &p.turn_slowdown})
+                    &p.sideslip_preview_time, &p.cross_term_length, &p.r_d_max, &p.Theta_r_max,
+                    &p.Theta_u_max, &p.nn_gain_max_r, &p.nn_gain_max_u, &p.turn_slowdown})
     rule(*x, 0.0);
 }
 
@@ -61,7 +81,17 @@ void robust_values(AftcParams& p, const ControllerContext& ctx) {
   // Delta of 1.5-2.5 L for LOS steering is the usual range). The lengths yield to the path's
   // smallest radius (a look-ahead beyond it aims across the bend); the yaw time constants do not
   // (below them the heading loop cannot follow; path_fit_warnings() says so).
-  rule(p.Delta, std::max(std::min(2.5 * L, smallest_radius(ctx.path)), 4.0 * u_d * M.m33 / M.d33));
+  // A course that first turns the wrong way (course_response()): the guidance's rate u_d / Delta
+  // a third of its right-half-plane zero z (a loop around such a zero needs its crossover well
+  // below z, Skogestad & Postlethwaite 2005, sec. 5.6, z / 2 at most; a third chosen from the
+  // battery, docs/field.md), and the sideslip it compensates taken from the model on the path's
+  // curvature, since the measured one carries the wrong-way answer straight back into psi_d
+  // (docs/equations.md, "Wrong-way course").
+  const CourseResponse course = course_response(M, ctx.nominal_terms, u_d);
+  const double Delta_course = course.zero > 0.0 ? 3.0 * u_d / course.zero : 0.0;
+  if (course.zero > 0.0 && p.sideslip_compensation == "auto") p.sideslip_compensation = "model";
+  rule(p.Delta, std::max({std::min(2.5 * L, smallest_radius(ctx.path)), 4.0 * u_d * M.m33 / M.d33,
+                          Delta_course}));
   const double Delta = p.Delta;
   // k_beta: eq. (18) drives beta_hat towards U Delta y_e / norm (m^2/s, not rad); scaled by
   // 1 / (4 Delta^2) it is an integral LOS with the rate U y_e / (4 Delta norm) (Borhaug 2008's
@@ -74,7 +104,14 @@ void robust_values(AftcParams& p, const ControllerContext& ctx) {
   // The measured sideslip low-passed with its corner at 10 u_d / Delta, about the yaw-rate loop's
   // bandwidth: sideslip changing at the guidance's pace is compensated, the heading loop's own
   // fast sway is not fed back into psi_d (docs/equations.md, "Sideslip filter").
-  rule(p.sideslip_filter_time, 0.1 * Delta / u_d);
+  // With the model's compensation (where the course turns the wrong way first) 0.3 Delta / u_d,
+  // 0.9 / z with the Delta above: the compensation, which the FCDO's side force enters, then
+  // changes no faster than the zero allows (docs/equations.md, "Wrong-way course").
+  const bool model = p.sideslip_compensation == "model";
+  rule(p.sideslip_filter_time, (model ? 0.3 : 0.1) * Delta / u_d);
+  // The model's compensation read ahead by 1.5 filter time constants: one takes back the low
+  // pass's delay, the rest the heading loop's (chosen from the battery, docs/field.md).
+  rule(p.sideslip_preview_time, model ? 1.5 * p.sideslip_filter_time : 0.0);
 
   // Yaw: heading bandwidth k_psi = 3 u_d / Delta (three times the guidance's own rate u_d / Delta),
   // the yaw-rate loop three times faster again (omega_r = k_r / m33 = 3 k_psi), surge at k_psi.
@@ -84,7 +121,8 @@ void robust_values(AftcParams& p, const ControllerContext& ctx) {
   // r_d within what the vessel can turn at: the steady yaw rate of 80 % of the yaw moment, the
   // rate of a turn of radius L / 2 at u_d, and the rate whose steady sideslip m11 r / d22 is
   // 0.5 rad (the sway balance m11 u r + d22 v = 0 of eq. 4).
-  rule(p.r_d_max, std::min({0.8 * tau_r / M.d33, 2.0 * u_d / L, std::tan(0.5) * M.d22 / M.m11}));
+  rule(p.r_d_max, std::min({0.8 * tau_r / M.d33, 2.0 * u_d / L,
+                            yaw_rate_at_sideslip(M, ctx.nominal_terms, u_d, 0.5)}));
 
   // Networks: their loop gains c Theta_hat phi^2 add to omega_r = k_r / m33 (yaw) and
   // omega_u = k_u / m11 (surge). Forward Euler of e' = -(omega + g) e stays monotone for
@@ -129,6 +167,13 @@ AftcParams resolve_aftc_params(const AftcParams& in, const ControllerContext& ct
   // observer's inner linear gain stays at h k = 0.9 < 1.
   p.fcdo.power_layer_slope = switch_on(p.fcdo_power_layer) ? 0.4 / ctx.control_period : 0.0;
   return p;
+}
+
+CourseResponse course_response(const VesselParams& M, const ManeuveringTerms& t, double u) {
+  CourseResponse c;
+  c.wrong_way = (M.m11 * u + t.d23) / (M.m22 * u);
+  if (c.wrong_way > 1.0) c.zero = M.d22 / M.m22 / (c.wrong_way - 1.0);
+  return c;
 }
 
 AftcParams AftcParams::paper() {

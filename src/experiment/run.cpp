@@ -285,9 +285,17 @@ std::string summary_json(const Scenario& s, const RunArtifacts& run) {
                  {"tau_r_max", l.tau_r_max}};
   j["vessel_preset"] = s.vessel_preset;
   {  // the nominal model the controller was given (controller_context(), docs/vessels.md)
-    const VesselParams n = controller_context(s).nominal;
+    const ControllerContext ctx = controller_context(s);
+    const VesselParams n = ctx.nominal;
     j["nominal_model"] = {{"m11", n.m11}, {"m22", n.m22}, {"m33", n.m33},
                           {"d11", n.d11}, {"d22", n.d22}, {"d33", n.d33}};
+    if (!ctx.nominal_terms.diagonal()) {  // the coupled terms the robust rules read
+      ordered_json terms;
+      JsonWriter w{terms};
+      ManeuveringTerms t = ctx.nominal_terms;
+      visit_params(w, t);
+      j["nominal_model"]["terms"] = terms;
+    }
   }
   j["disturbance_preset"] = s.disturbance_preset;
   j["fault_periods"] = r.fault_periods;

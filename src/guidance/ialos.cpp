@@ -8,6 +8,7 @@
 
 #include "coxswain/core/math.hpp"
 #include "coxswain/core/params.hpp"
+#include "coxswain/vessel/steady_state.hpp"
 
 namespace coxswain {
 Ialos::Ialos(Path path, IalosParams p) : path_(std::move(path)), p_(p) {
@@ -18,13 +19,15 @@ Ialos::Ialos(Path path, IalosParams p) : path_(std::move(path)), p_(p) {
     throw std::invalid_argument("beta_hat_max must be a finite number >= 0");
   if (!(p_.sideslip_filter_time >= 0.0) || !std::isfinite(p_.sideslip_filter_time))
     throw std::invalid_argument("sideslip_filter_time must be a finite number >= 0");
+  if (!(p_.sideslip_preview_time >= 0.0) || !std::isfinite(p_.sideslip_preview_time))
+    throw std::invalid_argument("sideslip_preview_time must be a finite number >= 0");
 }
 
 void Ialos::reset(double theta0, double beta_hat0, double psi_reference) {
   s_ = {theta0, beta_hat0, psi_reference, 0.0, false};
 }
 
-IalosOutput Ialos::evaluate(const Measurement& m) const {
+IalosOutput Ialos::evaluate(const Measurement& m, double side_force) const {
   IalosOutput o;
   o.theta = s_.theta;
   o.beta_hat = s_.beta_hat;
@@ -35,11 +38,25 @@ IalosOutput Ialos::evaluate(const Measurement& m) const {
   o.U = norm2(m.u, m.v);
 
   // eq. (17), errata: psi_d = gamma_p - atan(y_e / Delta + beta_hat). Robust profile: minus the
-  // measured sideslip as well, so that the course (not the heading) points along the LOS vector
-  // and beta_hat is left with the part no measurement shows (a current); clamped like beta_hat.
+  // measured sideslip as well (or the nominal model's on the path, model_sideslip), so that the
+  // course (not the heading) points along the LOS vector and beta_hat is left with the part no
+  // measurement shows (a current); clamped like beta_hat.
   if (p_.compensate_sideslip) {
-    const double bm = std::atan(m.v / std::max(std::abs(m.u), p_.speed_floor));
-    o.beta_m_raw = p_.beta_max > 0.0 ? clamp(bm, -p_.beta_max, p_.beta_max) : bm;
+    const double u = std::max(std::abs(m.u), p_.speed_floor);
+    if (p_.model_sideslip) {  // the steady turn's sway on the path's curvature
+      // The curvature a preview time ahead (at the speed U): the low pass below delays the
+      // compensation by about its time constant, and the preview takes that back on a path
+      // whose curvature changes (a sine, a corner's ends).
+      const double ahead = p_.sideslip_preview_time * o.U / f.path_speed;
+      const double kappa = ahead > 0.0 ? curvature(coxswain::evaluate(path_, s_.theta + ahead))
+                                       : f.dgamma_dtheta / f.path_speed;
+      const double v_max = u * std::tan(p_.beta_max > 0.0 ? p_.beta_max : 1.0);
+      const double v = steady_turn_sway(p_.sway_params, p_.sway_terms, u, kappa, v_max, side_force);
+      o.beta_m_raw = u > 0.0 ? std::atan(v / u) : 0.0;
+    } else {
+      const double bm = std::atan(m.v / u);
+      o.beta_m_raw = p_.beta_max > 0.0 ? clamp(bm, -p_.beta_max, p_.beta_max) : bm;
+    }
     // Low-passed, the compensation removes the steady sideslip (a turn's, a current's) but not
     // the sway transient of the heading loop itself: on a hull whose sway answers the yaw rate
     // quickly (the Otter) the raw beta_m closes a fast loop psi -> v -> psi_d (docs/equations.md).

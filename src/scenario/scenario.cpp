@@ -848,8 +848,11 @@ ControllerContext controller_context(const Scenario& s) {
   ctx.path = s.path;
   ctx.route = s.route;
   // The nominal model: diagonal, linear, of the vessel's own M and D at its nominal speed
-  // (nominal_diagonal()); the deviation and the coupled and nonlinear terms stay on the truth side.
+  // (nominal_diagonal()), which the control laws use; the coupled and nonlinear terms as the
+  // vessel's model states them, for the robust profile's rules. Remark 1's deviation stays on the
+  // truth side: it is what the controller does not know.
   ctx.nominal = nominal_diagonal(s.truth.params, s.truth.terms, s.vessel.nominal_speed);
+  ctx.nominal_terms = s.truth.terms;    // the published terms; the deviation is not among them
   ctx.limits = s.truth.limits;          // the vessel's own actuator limits
   ctx.vessel_length = s.vessel.length;  // 0 when the preset has none (paper-usv)
   ctx.control_period = s.loop.control_period;

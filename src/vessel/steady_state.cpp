@@ -96,6 +96,24 @@ SteadyTurn steady_turn(const VesselParams& p, const ManeuveringTerms& t, double 
   return out;
 }
 
+double steady_turn_sway(const VesselParams& p, const ManeuveringTerms& t, double u, double kappa,
+                        double v_max, double side_force, int iterations) {
+  const ModelDeviation none{};
+  const SwayBalance balance{p, t, none, u, kappa};
+  const double force = side_force / p.m22;
+  const auto g = [&](double v) { return balance(v) + force; };
+  const double g0 = g(0.0);
+  if (g0 == 0.0 || !std::isfinite(g0) || !(v_max > 0.0) || !std::isfinite(v_max)) return 0.0;
+  const double side = g0 > 0.0 ? v_max : -v_max;   // g falls with v: the root lies where g0 points
+  if ((g(side) > 0.0) == (g0 > 0.0)) return side;  // no root within the allowed sideslip
+  double a = 0.0, b = side;
+  for (int i = 0; i < iterations; ++i) {
+    const double m = 0.5 * (a + b);
+    ((g(m) > 0.0) == (g0 > 0.0) ? a : b) = m;
+  }
+  return 0.5 * (a + b);
+}
+
 double steady_surge_thrust(const VesselParams& p, double u, const ModelDeviation& dev) {
   return (1.0 + dev.k_u) * p.d11 * u;
 }

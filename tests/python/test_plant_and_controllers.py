@@ -2,6 +2,7 @@
 import math
 
 import numpy as np
+import pytest
 
 import coxswain
 
@@ -88,6 +89,25 @@ def test_a_context_from_keys():
     tau = c.update(coxswain.Measurement(0, 0, 3, 0, 1, 0, 0))
     assert all(np.isfinite(tau)) and not c.fault
     assert c.guidance["y_e"] != 0.0
+
+
+def test_the_nominal_terms_set_the_robust_rules():
+    # The full CyberShip II's context from its scenario carries its published terms; a context
+    # built by hand gets them by assignment (validated as vessel keys), and robust AFTC then
+    # resolves the wrong-way-course rules (docs/equations.md) exactly as from the scenario.
+    s = coxswain.load_text("vessel: {preset: cybership2}\ncontroller: {type: aftc, u_d: 0.3}\n")
+    ref = coxswain.ControllerContext.from_scenario(s)
+    assert ref.nominal_terms["d23"] == 7.25 and ref.nominal_terms["d22_v"] == 36.47287
+    ctx = coxswain.ControllerContext(nominal=ref.nominal, limits=ref.limits, u_d=0.3)
+    assert all(v == 0.0 for v in ctx.nominal_terms.values())
+    assert coxswain.AftcController(ctx).params["sideslip_compensation"] == "on"
+    ctx.nominal_terms = ref.nominal_terms
+    assert ctx.nominal_terms == ref.nominal_terms
+    mine = coxswain.AftcController(ctx).params
+    assert mine["sideslip_compensation"] == "model"
+    assert mine["Delta"] == coxswain.AftcController(ref).params["Delta"]
+    with pytest.raises(coxswain.ScenarioError, match="d22_v"):
+        ctx.nominal_terms = {"d22_v": -1.0}
 
 
 def test_a_non_finite_measurement_raises_the_fault_flag():

@@ -87,8 +87,9 @@ struct AftcParams {
   double beta_hat_max = kAuto;                  // projection of beta_hat onto [-max, max] (rad)
   std::string beta_windup_guard = "auto";       // beta_hat frozen far from the path / saturated
   double beta_settle_time = kAuto;              // and until settled near the path this long (s)
-  std::string sideslip_compensation = "auto";   // psi_d corrected by the measured sideslip
+  std::string sideslip_compensation = "auto";   // psi_d corrected by the sideslip (on, model)
   double sideslip_filter_time = kAuto;          // its low-pass time constant (s)
+  double sideslip_preview_time = kAuto;         // model: curvature read U times this ahead (s)
   double cross_term_length = kAuto;             // Lambda of the scaled cross term (m)
   double r_d_max = kAuto;                       // bound of the virtual yaw rate r_d (rad/s)
   double Theta_r_max = kAuto;                   // projection bound of Theta_r_hat
@@ -177,11 +178,17 @@ void visit_params(V& v, AftcParams& p) {
   v.number("beta_settle_time", p.beta_settle_time, nonneg_a, "s",
            "robust, with beta_windup_guard: eq. (18) runs only after the guard's conditions have "
            "been false this long; auto = 3 Delta / u_d");
-  v.choice("sideslip_compensation", p.sideslip_compensation, sw,
-           "robust: psi_d of eq. (17) corrected by the measured sideslip atan(v / u)");
+  v.choice("sideslip_compensation", p.sideslip_compensation,
+           {"auto", "on", "off", "true", "false", "model"},
+           "robust: psi_d of eq. (17) corrected by the measured sideslip atan(v / u) (on), or by "
+           "the nominal model's steady-turn sideslip on the path's curvature (model); auto = "
+           "model where the course answers a turn the wrong way first, else on");
   v.number("sideslip_filter_time", p.sideslip_filter_time, nonneg_a, "s",
-           "robust, with sideslip_compensation: time constant of the low pass the measured "
-           "sideslip goes through; auto = 0.1 Delta / u_d; 0 = unfiltered");
+           "robust, with sideslip_compensation: time constant of the low pass the compensated "
+           "sideslip goes through; auto = 0.1 Delta / u_d (0.3 with model); 0 = unfiltered");
+  v.number("sideslip_preview_time", p.sideslip_preview_time, nonneg_a, "s",
+           "robust, with sideslip_compensation model: the path's curvature read U times this "
+           "ahead; auto = 1.5 sideslip_filter_time with model, else 0");
   v.number(
       "cross_term_length", p.cross_term_length, nonneg_a, "m",
       "robust: vartheta of eq. (38) divided by Lambda^2 + y_e^2 (V1 = ln(1 + y_e^2/Lambda^2)/2); "
@@ -218,6 +225,18 @@ void visit_params(V& v, AftcParams& p) {
 /// profile of p and the vessel of ctx (src/control/aftc_gains.cpp; docs/equations.md,
 /// "Gains from the vessel"). Values given explicitly are kept. Pure function.
 AftcParams resolve_aftc_params(const AftcParams& p, const ControllerContext& ctx);
+
+/// How the course chi = psi + beta of the nominal model first answers a heading step at surge
+/// speed u > 0 (docs/equations.md, "Wrong-way course"). The linear sway at v = 0,
+/// m22 v' + m23 r' + d22 v + (m11 u + d23) r = 0, jumps by -(m11 u + d23) dpsi / m22 and then
+/// decays at a = d22 / m22, so chi / psi = ((1 - rho) s + a) / (s + a) with
+/// rho = (m11 u + d23) / (m22 u): for rho > 1 the course first turns the wrong way, a right-half-
+/// plane zero at a / (rho - 1) that bounds every loop closed around the course.
+struct CourseResponse {
+  double wrong_way = 0.0;  // rho: the initial course change per radian of heading is 1 - rho
+  double zero = 0.0;       // a / (rho - 1) (rad/s) when rho > 1; 0 when the course is minimum phase
+};
+CourseResponse course_response(const VesselParams& M, const ManeuveringTerms& t, double u);
 
 /// Throws std::invalid_argument naming the first field outside its range (the ranges of
 /// visit_params; `auto` admitted where documented), an unknown choice, or TD coefficients that are
@@ -259,6 +278,7 @@ struct AftcStep {
   double u_tilde = 0.0;      // eq. (55)
   double phi_r = 0.0;        // eq. (45)
   double phi_u = 0.0;        // eq. (61)
+  double side_force = 0.0;   // robust, model sideslip: the external sway force estimate (N)
   Wrench command;            // eqs. (54), (67)
   Wrench delta_tau;          // sat(command) - command with ctx.limits, eq. (6)
 };
@@ -309,13 +329,19 @@ class AftcController final : public Controller {
   AftcState collect() const;
   void restore(const AftcState& s);
   /// Guidance, FCDO estimate, psi_tilde, delta, vartheta of measurement m (no side effect).
-  void front_end(const Measurement& m, AftcStep& st) const;
+  /// observe_side_force: the model sideslip takes the FCDO's side force (false at reset, before
+  /// the observer has started).
+  void front_end(const Measurement& m, AftcStep& st, bool observe_side_force = true) const;
+  /// The external sway force the FCDO's estimate implies (model sideslip only, else 0); reads
+  /// the last update's applied yaw moment (last_), which reset() clears.
+  double external_side_force(const Measurement& m, const FcdoEstimate& e) const;
 
   AftcParams params_;
   BetaSource beta_source_;
-  bool beta_guard_ = false;    // robust: beta_windup_guard resolved on
-  double settled_time_ = 0.0;  // robust: time since the windup guard last froze beta_hat
-  bool los_ = false;           // guidance law los: eq. (18) never runs, beta_hat = 0
+  bool beta_guard_ = false;      // robust: beta_windup_guard resolved on
+  double settled_time_ = 0.0;    // robust: time since the windup guard last froze beta_hat
+  bool los_ = false;             // guidance law los: eq. (18) never runs, beta_hat = 0
+  bool model_sideslip_ = false;  // sideslip_compensation model with the FCDO on
   Differentiator differentiator_;
   Ialos ialos_;
   TrackingDifferentiator3 td3_;

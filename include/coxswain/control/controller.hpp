@@ -13,6 +13,7 @@
 #include "coxswain/guidance/speed_profile.hpp"
 #include "coxswain/path/path.hpp"
 #include "coxswain/path/route.hpp"
+#include "coxswain/vessel/maneuvering_model.hpp"
 #include "coxswain/vessel/thrusters.hpp"
 #include "coxswain/vessel/vessel_model.hpp"
 
@@ -21,8 +22,12 @@ namespace coxswain {
 /// Everything a controller may know besides the measurements.
 struct ControllerContext {
   Path path = StraightLine{};
-  Route route;                   // a waypoint path's acceptance radii and leg speeds (may be empty)
-  VesselParams nominal;          // the nominal model M, C(v), D (not the deviated truth)
+  Route route;           // a waypoint path's acceptance radii and leg speeds (may be empty)
+  VesselParams nominal;  // the nominal model M, C(v), D (not the deviated truth)
+  /// The nominal model's coupled and nonlinear terms (the published model without Remark 1's
+  /// deviation; all zero for a diagonal vessel). The control laws use the diagonal `nominal`;
+  /// the robust profile's rules read these to size its gains (docs/equations.md).
+  ManeuveringTerms nominal_terms;
   ActuatorLimits limits;         // its own actuators' limits (eq. 6)
   double control_period = 0.01;  // h (s): internal states are integrated once per period
   double u_d = 1.0;              // desired surge speed (m/s): on a waypoint path, of the legs

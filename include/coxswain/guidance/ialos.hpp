@@ -11,6 +11,7 @@
 #include "coxswain/core/types.hpp"
 #include "coxswain/guidance/path_frame.hpp"
 #include "coxswain/path/path.hpp"
+#include "coxswain/vessel/maneuvering_model.hpp"
 
 namespace coxswain {
 
@@ -23,6 +24,14 @@ struct IalosParams {
   bool compensate_sideslip = false;   // psi_d -= beta_m, the measured sideslip (clamped)
   double speed_floor = 0.0;           // |u| floor of beta_m = atan(v / max(|u|, floor)) (m/s)
   double sideslip_filter_time = 0.0;  // > 0: beta_m low-pass filtered with this time constant (s)
+  // With compensate_sideslip: beta_m is the sideslip of the nominal model's steady turn on the
+  // path's curvature at the measured surge speed under the estimated side force
+  // (steady_turn_sway()), not atan(v / u): for a hull whose course first answers a turn the
+  // wrong way (docs/equations.md, "Wrong-way course"); low-passed like the measured one.
+  bool model_sideslip = false;
+  double sideslip_preview_time = 0.0;  // model sideslip: curvature taken U times this ahead (s)
+  VesselParams sway_params{};          // the nominal model of that steady turn
+  ManeuveringTerms sway_terms{};
 };
 
 struct IalosState {
@@ -30,9 +39,8 @@ struct IalosState {
   double beta_hat = 0.0;         // sideslip estimate (rad)
   double psi_d_unwrapped = 0.0;  // psi_d of the last step, unwrapped (rad); after reset, the
                                  // reference the first psi_d is unwrapped against
-  double beta_m_filtered =
-      0.0;                      // the low-passed measured sideslip (rad), with sideslip_filter_time
-  bool beta_m_started = false;  // false until the first measurement has set beta_m_filtered
+  double beta_m_filtered = 0.0;  // the low-passed compensated sideslip (rad), sideslip_filter_time
+  bool beta_m_started = false;   // false until the first measurement has set beta_m_filtered
 };
 
 /// Everything at the start of one period. Units: rad, rad/s, m, m/s, path-parameter units.
@@ -48,8 +56,8 @@ struct IalosOutput {
   double beta_hat_dot = 0.0;     // eq. (18) (rad/s)
   double U = 0.0;                // speed sqrt(u^2 + v^2) (m/s)
   double los_norm = 1.0;         // sqrt(Delta^2 + (y_e + Delta beta_hat)^2) (m), eqs. (18)-(25)
-  double beta_m = 0.0;           // measured sideslip subtracted from psi_d (0 unless compensated)
-  double beta_m_raw = 0.0;       // this period's measured sideslip, before the low-pass filter
+  double beta_m = 0.0;           // sideslip subtracted from psi_d (0 unless compensated)
+  double beta_m_raw = 0.0;       // this period's sideslip (measured or the model's), unfiltered
 };
 
 class Ialos {
@@ -60,8 +68,9 @@ class Ialos {
   /// theta0 (e.g. initial_theta(path, x, y)), beta_hat0, and the heading the first psi_d is
   /// unwrapped against (the vessel heading is a natural choice).
   void reset(double theta0, double beta_hat0, double psi_reference);
-  /// Outputs from the current states (no side effect).
-  IalosOutput evaluate(const Measurement& m) const;
+  /// Outputs from the current states (no side effect). side_force: an estimate of the external
+  /// sway force (N), used by the model sideslip only (IalosParams::model_sideslip).
+  IalosOutput evaluate(const Measurement& m, double side_force = 0.0) const;
   /// Forward-Euler update of (theta, beta_hat) with the rates of `out`, and records
   /// out.psi_d_unwrapped as the next unwrapping reference. freeze_beta keeps beta_hat (the windup
   /// guard of the robust profile); with beta_max > 0, beta_hat is projected onto the interval.

@@ -56,6 +56,16 @@ double steady_surge_thrust(const VesselParams& p, double u, const ModelDeviation
 SteadyTurn steady_turn(const VesselParams& p, const ManeuveringTerms& t, double u, double kappa,
                        const ModelDeviation& dev = {});
 
+/// The sway v of the general model's steady turn (the g(v) = 0 of steady_turn() above, no
+/// deviation) at surge speed u on curvature kappa under a constant side force b_v (N) besides,
+/// g(v) + b_v / m22 = 0; cheap enough for a control period: the root between 0 and +-v_max on
+/// the side g(0) points to, by `iterations` bisections (g decreases with v wherever the sway
+/// damping is positive). When g keeps its sign up to v_max, +-v_max: the turn needs more
+/// sideslip than the caller allows. For diagonal terms, b_v = 0 and small sideslip this is
+/// -m11 u r / d22, the closed form's v.
+double steady_turn_sway(const VesselParams& p, const ManeuveringTerms& t, double u, double kappa,
+                        double v_max, double side_force = 0.0, int iterations = 30);
+
 /// What following a path at surge speed u costs in steady state, in the worst case over the
 /// path: the steady turn at its largest curvature plus the largest disturbance on each axis.
 struct SteadyDemand {

@@ -1,0 +1,247 @@
+// The robust profile on a hull whose course first answers a turn the wrong way (docs/equations.md,
+// "Wrong-way course"): the course response against the full CyberShip II's own sway dynamics, the
+// steady-turn sway the compensation uses against the general steady turn, the gain rules, the
+// compensation in the guidance, and the limit cycle the measured sideslip closes on that hull.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "coxswain/control/aftc.hpp"
+#include "coxswain/experiment/run.hpp"
+#include "coxswain/guidance/ialos.hpp"
+#include "coxswain/scenario/scenario.hpp"
+#include "coxswain/sim/closed_loop.hpp"
+#include "coxswain/vessel/steady_state.hpp"
+#include "coxswain/vessel/vessel_presets.hpp"
+
+using namespace coxswain;
+
+namespace {
+
+const VesselPreset& preset(const char* name) {
+  static const VesselPreset cs2 = *find_vessel_preset("cybership2");
+  static const VesselPreset diag = *find_vessel_preset("cybership2-diagonal");
+  static const VesselPreset usv = *find_vessel_preset("paper-usv");
+  const std::string n = name;
+  return n == "cybership2" ? cs2 : (n == "paper-usv" ? usv : diag);
+}
+
+/// What scenario.cpp's controller_context() gives a controller of this preset at speed u_d.
+ControllerContext context_of(const VesselPreset& v, double u_d, Path path = StraightLine{}) {
+  ControllerContext ctx;
+  ctx.path = path;
+  ctx.nominal = nominal_diagonal(v.params, v.terms, v.nominal_speed);
+  ctx.nominal_terms = v.terms;
+  ctx.limits = v.limits;
+  ctx.vessel_length = v.length;
+  ctx.u_d = u_d;
+  return ctx;
+}
+
+/// The sway row of the full model with the yaw rate prescribed, w = m22 v + m23 r, w' = n_v:
+/// the sway a heading step leaves behind, integrated by RK4 at surge speed u (no sway input).
+double sway_after(const VesselPreset& cs, double u, double v0, double r, double T) {
+  const VesselParams& p = cs.params;
+  const ManeuveringTerms& t = cs.terms;
+  const auto n_v = [&](double v) {
+    const NominalAccel f = maneuvering_accel(p, t, u, v, r);
+    return p.m22 * f.f_v + t.m23 * f.f_r;
+  };
+  const int n = 20000;
+  const double h = T / n;
+  double w = p.m22 * v0 + t.m23 * r;
+  const auto v_of = [&](double w_) { return (w_ - t.m23 * r) / p.m22; };
+  for (int i = 0; i < n; ++i) {
+    const double k1 = n_v(v_of(w)), k2 = n_v(v_of(w + 0.5 * h * k1));
+    const double k3 = n_v(v_of(w + 0.5 * h * k2)), k4 = n_v(v_of(w + h * k3));
+    w += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+  return v_of(w);
+}
+
+}  // namespace
+
+TEST(WrongWayCourse, ResponseMatchesTheHandValues) {
+  // CyberShip II at 0.3 m/s: rho = (25.8 * 0.3 + 7.25) / (33.8 * 0.3) = 14.99 / 10.14 = 1.4783,
+  // a = 0.88965 / 33.8 = 0.026321 1/s, z = a / (rho - 1) = 0.05503 rad/s.
+  const VesselPreset& cs = preset("cybership2");
+  const ControllerContext ctx = context_of(cs, 0.3);
+  const CourseResponse c = course_response(ctx.nominal, ctx.nominal_terms, 0.3);
+  EXPECT_NEAR(c.wrong_way, (25.8 * 0.3 + 7.25) / (33.8 * 0.3), 1e-12);
+  EXPECT_NEAR(c.zero, 0.88965 / 33.8 / ((25.8 * 0.3 + 7.25) / (33.8 * 0.3) - 1.0), 1e-12);
+  EXPECT_NEAR(c.zero, 0.05503, 1e-5);
+  // Diagonal hulls: rho = m11 / m22 < 1, minimum phase.
+  for (const char* name : {"paper-usv", "cybership2-diagonal"}) {
+    const VesselPreset& v = preset(name);
+    const CourseResponse d = course_response(v.params, v.terms, v.nominal_speed);
+    EXPECT_DOUBLE_EQ(d.wrong_way, v.params.m11 / v.params.m22) << name;
+    EXPECT_EQ(d.zero, 0.0) << name;
+  }
+}
+
+TEST(WrongWayCourse, TheFullCyberShipIIsCourseFirstTurnsTheWrongWay) {
+  // A heading step of 1 mrad in 0.05 s (yaw rate 0.02 rad/s) on the full model's own sway row,
+  // quadratic and cross terms included: the sway it leaves gives the course change
+  // dpsi + v / u = (1 - rho) dpsi (about -0.48 mrad: the wrong way), which then decays at
+  // a = d22 / m22 (the quadratic terms are negligible at this sway).
+  const VesselPreset& cs = preset("cybership2");
+  const double u = 0.3, dpsi = 1e-3, tau = 0.05;
+  const CourseResponse c = course_response(cs.params, cs.terms, u);
+  const double v1 = sway_after(cs, u, 0.0, dpsi / tau, tau);
+  // r back to 0: sway_after rebuilds w from v with the new r, so both m23 r jumps (in, out of
+  // the step) are left out, and they cancel.
+  const double v_step = v1;
+  const double course = dpsi + v_step / u;
+  EXPECT_NEAR(course / dpsi, 1.0 - c.wrong_way, 0.01);
+  EXPECT_LT(course, 0.0);
+  const double later = sway_after(cs, u, v_step, 0.0, 10.0);
+  EXPECT_NEAR(later / v_step, std::exp(-cs.params.d22 / cs.params.m22 * 10.0), 0.01);
+}
+
+TEST(WrongWayCourse, TurnSwayIsTheGeneralSteadyTurns) {
+  const VesselPreset& cs = preset("cybership2");
+  const double u = 0.3, v_max = u * std::tan(1.0);
+  for (const double kappa : {1.0 / 50.0, -1.0 / 20.0, 1.0 / 8.0}) {
+    const SteadyTurn t = steady_turn(cs.params, cs.terms, u, kappa);
+    ASSERT_TRUE(t.exists);
+    EXPECT_NEAR(steady_turn_sway(cs.params, cs.terms, u, kappa, v_max), t.v, 1e-9) << kappa;
+  }
+  // A side force besides: the sway row's balance n_v + b = 0 at r = kappa U.
+  for (const double b : {0.05, -0.02}) {
+    const double kappa = 1.0 / 30.0;
+    const double v = steady_turn_sway(cs.params, cs.terms, u, kappa, v_max, b, 60);
+    const NominalAccel f = maneuvering_accel(cs.params, cs.terms, u, v, kappa * std::hypot(u, v));
+    EXPECT_NEAR(cs.params.m22 * f.f_v + cs.terms.m23 * f.f_r + b, 0.0, 1e-12) << b;
+  }
+  // Straight, no force: no sway. A force too large for the allowed sideslip: the bound.
+  EXPECT_EQ(steady_turn_sway(cs.params, cs.terms, u, 0.0, v_max), 0.0);
+  EXPECT_EQ(steady_turn_sway(cs.params, cs.terms, u, 0.0, 0.01, 1.0), 0.01);
+  EXPECT_EQ(steady_turn_sway(cs.params, cs.terms, u, 0.0, 0.01, -1.0), -0.01);
+  // Diagonal terms: the closed form's sway.
+  const VesselPreset& d = preset("cybership2-diagonal");
+  const SteadyTurn t = steady_turn(d.params, u, 1.0 / 40.0);
+  EXPECT_NEAR(steady_turn_sway(d.params, d.terms, u, 1.0 / 40.0, v_max), t.v, 1e-9);
+}
+
+TEST(WrongWayCourse, RobustRulesSlowTheGuidanceBelowTheZero) {
+  const VesselPreset& cs = preset("cybership2");
+  for (const double u_d : {0.15, 0.3, 0.45}) {
+    const ControllerContext ctx = context_of(cs, u_d);
+    const AftcParams p = resolve_aftc_params(AftcParams{}, ctx);
+    const double z = course_response(ctx.nominal, ctx.nominal_terms, u_d).zero;
+    ASSERT_GT(z, 0.0);
+    EXPECT_DOUBLE_EQ(p.Delta, 3.0 * u_d / z) << u_d;  // above 2.5 L and 4 u_d m33 / d33 here
+    EXPECT_EQ(p.sideslip_compensation, "model");
+    EXPECT_DOUBLE_EQ(p.sideslip_filter_time, 0.3 * p.Delta / u_d);
+    EXPECT_DOUBLE_EQ(p.sideslip_preview_time, 1.5 * p.sideslip_filter_time);
+    // r_d_max: the rate whose steady turn of the nominal model slips 0.5 rad (below 2 u_d / L
+    // and 0.8 tau_r / d33 for this hull), found on the general model's own steady turn.
+    const double U = u_d / std::cos(0.5);
+    const SteadyTurn t = steady_turn(ctx.nominal, ctx.nominal_terms, u_d, p.r_d_max / U);
+    ASSERT_TRUE(t.exists);
+    EXPECT_NEAR(std::abs(t.beta), 0.5, 1e-6) << u_d;
+    EXPECT_LT(p.r_d_max, 2.0 * u_d / cs.length);
+  }
+  // The diagonal CyberShip II: the minimum-phase rules, unchanged.
+  const VesselPreset& d = preset("cybership2-diagonal");
+  const ControllerContext ctx = context_of(d, 0.2);
+  const AftcParams p = resolve_aftc_params(AftcParams{}, ctx);
+  EXPECT_EQ(p.sideslip_compensation, "on");
+  EXPECT_EQ(p.sideslip_preview_time, 0.0);
+  EXPECT_DOUBLE_EQ(p.sideslip_filter_time, 0.1 * p.Delta / 0.2);
+  EXPECT_DOUBLE_EQ(p.r_d_max, std::min({0.8 * 1.5 / d.params.d33, 2.0 * 0.2 / d.length,
+                                        std::tan(0.5) * d.params.d22 / d.params.m11}));
+}
+
+TEST(WrongWayCourse, ModelCompensationIsTheSteadyTurnsSideslipAhead) {
+  // On a circle of radius 25 m, on the path and along it: psi_d = gamma_p - atan(v / u) with v
+  // the steady turn's sway (no filter, beta_hat = 0, y_e = 0), whatever the measured sway; a side
+  // force moves it as steady_turn_sway says. With a preview the curvature is read ahead: on a
+  // line ending in a fillet, a start 10 m before the fillet sees it with a preview of 10 m / U.
+  const VesselPreset& cs = preset("cybership2");
+  const VesselParams M = nominal_diagonal(cs.params, cs.terms, cs.nominal_speed);
+  IalosParams ip;
+  ip.Delta = 10.0;
+  ip.k_beta = 0.01;
+  ip.beta_max = 0.5;
+  ip.compensate_sideslip = true;
+  ip.speed_floor = 0.15;
+  ip.model_sideslip = true;
+  ip.sway_params = M;
+  ip.sway_terms = cs.terms;
+  const double R = 25.0, u = 0.3;
+  const CirclePath circle{0.0, 0.0, R, 0.0, true};
+  Ialos g(circle, ip);
+  g.reset(0.0, 0.0, 0.0);
+  const PathPoint p0 = evaluate(Path{circle}, 0.0);
+  const double gamma = std::atan2(p0.dy, p0.dx);
+  const double kappa = curvature(p0);
+  for (const double b : {0.0, 0.03}) {
+    const Measurement m{0.0, p0.x, p0.y, gamma, u, 0.07, 0.01};
+    const IalosOutput o = g.evaluate(m, b);
+    const double v = steady_turn_sway(M, cs.terms, u, kappa, u * std::tan(0.5), b);
+    EXPECT_NEAR(o.y_e, 0.0, 1e-9);
+    EXPECT_NEAR(wrap_to_pi(o.psi_d - gamma), -std::atan(v / u), 1e-12) << b;
+  }
+  // Preview: a polyline, 60 m north then east with a 20 m fillet; 10 m before the fillet.
+  const PolylinePath corner({{0.0, 0.0}, {60.0, 0.0}, {60.0, 60.0}}, 20.0);
+  ASSERT_NEAR(corner.corners()[0].s_in, 40.0, 1e-12);  // 60 - 20 tan(45 deg)
+  ASSERT_EQ(corner.corners()[0].radius, 20.0);
+  ip.sideslip_preview_time = 12.0 / u;  // 12 m ahead: 2 m into the fillet
+  Ialos ahead(corner, ip);
+  ahead.reset(30.0, 0.0, 0.0);
+  const Measurement m{0.0, 30.0, 0.0, 0.0, u, 0.0, 0.0};
+  const IalosOutput o = ahead.evaluate(m);
+  const double v = steady_turn_sway(M, cs.terms, u, 1.0 / 20.0, u * std::tan(0.5));
+  EXPECT_NEAR(wrap_to_pi(o.psi_d - o.gamma_p), -std::atan(v / u), 1e-9);
+  ip.sideslip_preview_time = 0.0;
+  Ialos here(corner, ip);
+  here.reset(30.0, 0.0, 0.0);
+  EXPECT_NEAR(here.evaluate(m).psi_d, 0.0, 1e-12);  // no curvature under the vessel
+}
+
+TEST(WrongWayCourse, MeasuredSideslipLimitCyclesWhereTheModelsDoesNot) {
+  // The full CyberShip II (10 % deviation) at 0.15 m/s, 10 m off a line, heading 45 degrees
+  // away: the measured sideslip, even low-passed over 0.9 / z, feeds the wrong-way sway back
+  // into psi_d and the run ends in a cycle of about half a metre; the model's compensation
+  // converges with smooth inputs. The look-ahead of the minimum-phase rule (3.14 m, the old
+  // default) with the model's compensation cycles too: the guidance is faster than the zero.
+  const auto run = [](const std::string& keys) {
+    return run_scenario(
+        load_scenario_text(
+            "duration: 900\npath: {type: straight}\n"
+            "vessel: {preset: cybership2, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1}}\n"
+            "initial_state: {x: 0, y: 10, psi_deg: -45}\n"
+            "controller: {type: aftc, u_d: 0.15, aftc: {" +
+                keys + "}}\noutput: {record_every: 10, lyapunov: false}\n",
+            "cs2-line"),
+        "aftc");
+  };
+  const RunArtifacts model = run(""), measured = run("sideslip_compensation: on");
+  const RunArtifacts fast = run("Delta: 3.1375");
+  EXPECT_EQ(model.result.status, RunStatus::ok);
+  EXPECT_LT(model.result.metrics.rms_ye_tail, 0.05);
+  EXPECT_LT(model.result.metrics.tv_tau_r, 10.0);
+  EXPECT_GT(measured.result.metrics.rms_ye_tail, 0.3);
+  EXPECT_GT(fast.result.metrics.rms_ye_tail, 0.2);
+}
+
+TEST(WrongWayCourse, SideForceEstimateIsTheExternalSwayForce) {
+  // The full CyberShip II without deviation, on its line at 0.3 m/s under a constant sway force
+  // of 0.03 N: once the loop has settled, the FCDO's lumped sway force less the nominal model's
+  // coupled terms (plus m23 r') is that force, which the compensation then holds the course
+  // against; y_e is left below a centimetre.
+  const Scenario s = load_scenario_text(
+      "duration: 600\npath: {type: straight}\nvessel: {preset: cybership2}\n"
+      "environment: {disturbance: {v: {constant: 0.03}}}\n"
+      "initial_state: {x: 0, y: 0, psi_deg: 0, u: 0.3}\ncontroller: {type: aftc, u_d: 0.3}\n",
+      "cs2-side-force");
+  ASSERT_EQ(s.truth.disturbance.v.constant, 0.03);
+  AftcController c(controller_context(s), s.controller.aftc);
+  ASSERT_EQ(c.params().sideslip_compensation, "model");
+  const RunResult r = simulate(s.loop, s.truth, s.initial, c, nullptr);
+  ASSERT_EQ(r.status, RunStatus::ok);
+  EXPECT_NEAR(c.last_step().side_force, 0.03, 1e-3);
+  EXPECT_LT(r.metrics.max_abs_ye_tail, 0.01);
+}
