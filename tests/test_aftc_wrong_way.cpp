@@ -4,8 +4,10 @@
 // compensation in the guidance, and the limit cycle the measured sideslip closes on that hull.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "coxswain/control/aftc.hpp"
 #include "coxswain/experiment/run.hpp"
@@ -122,6 +124,42 @@ TEST(WrongWayCourse, TurnSwayIsTheGeneralSteadyTurns) {
   const VesselPreset& d = preset("cybership2-diagonal");
   const SteadyTurn t = steady_turn(d.params, u, 1.0 / 40.0);
   EXPECT_NEAR(steady_turn_sway(d.params, d.terms, u, 1.0 / 40.0, v_max), t.v, 1e-9);
+}
+
+TEST(WrongWayCourse, TurnSwayFromTheLastPeriodsRootIsTheSameRoot) {
+  // The per-period form: from a cold guess it takes the full search's root (to its 1e-10 v_max);
+  // from the last root, while the turn changes slowly, it stays on the root the full search
+  // finds to within 1e-4 rad of sideslip (the bound its one-step acceptance is sized for), over
+  // a slow sweep of curvature through 0 and of side force; a guess outside [-v_max, v_max]
+  // falls back to the search.
+  const VesselPreset& cs = preset("cybership2");
+  const double u = 0.3, v_max = u * std::tan(0.5);
+  SwayGuess g;
+  const double cold = steady_turn_sway_near(cs.params, cs.terms, u, 1.0 / 25.0, v_max, 0.0, g);
+  EXPECT_NEAR(cold, steady_turn_sway(cs.params, cs.terms, u, 1.0 / 25.0, v_max), 1e-10 * v_max);
+  EXPECT_EQ(g.v, cold);
+  double worst = 0.0;
+  for (int k = 0; k <= 20000; ++k) {  // 200 s at h = 0.01: a corner's worth of change
+    const double kappa = 1.0 / 25.0 * std::cos(2e-4 * k), b = 0.02 * std::sin(1e-4 * k);
+    const double v = steady_turn_sway_near(cs.params, cs.terms, u, kappa, v_max, b, g);
+    const double ref = steady_turn_sway(cs.params, cs.terms, u, kappa, v_max, b);
+    worst = std::max(worst, std::abs(std::atan(v / u) - std::atan(ref / u)));
+  }
+  EXPECT_LT(worst, 1e-4);
+  SwayGuess outside{2.0 * v_max, -1.0};
+  EXPECT_NEAR(steady_turn_sway_near(cs.params, cs.terms, u, 1.0 / 25.0, v_max, 0.0, outside), cold,
+              1e-10 * v_max);
+}
+
+TEST(WrongWayCourse, CurvatureAtIsTheEvaluatedPointsCurvature) {
+  const std::vector<Path> paths = {
+      StraightLine{1.0, 2.0, 0.3}, CirclePath{0.0, 0.0, 25.0, 0.4, true},
+      CirclePath{0.0, 0.0, 40.0, 0.0, false}, SineCurve{20.0, 20.0},
+      PolylinePath({{0.0, 0.0}, {60.0, 0.0}, {60.0, 60.0}, {0.0, 90.0}}, 20.0)};
+  for (const Path& p : paths)
+    for (double theta = -5.0; theta < 150.0; theta += 0.37)
+      EXPECT_NEAR(curvature_at(p, theta), curvature(evaluate(p, theta)), 1e-12)
+          << path_type_name(p) << " " << theta;
 }
 
 TEST(WrongWayCourse, RobustRulesSlowTheGuidanceBelowTheZero) {

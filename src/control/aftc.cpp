@@ -178,9 +178,8 @@ double AftcController::external_side_force(const Measurement& m, const FcdoEstim
   // back through the compensation into psi_d.
   const VesselParams& M = ctx_.nominal;
   const ManeuveringTerms& t = ctx_.nominal_terms;
-  const NominalAccel full = maneuvering_accel(M, t, m.u, m.v, m.r);
   const NominalAccel diag = nominal_accel(M, m.u, m.v, m.r);
-  const double n_v = M.m22 * full.f_v + t.m23 * full.f_r;
+  const double n_v = sway_numerator(M, t, m.u, m.v, m.r);
   const double tau_r = last_.command.tau_r + last_.delta_tau.tau_r;
   const double r_dot = diag.f_r + (tau_r + e.d_hat.r) / M.m33;
   return e.d_hat.v - (n_v - M.m22 * diag.f_v) + t.m23 * r_dot;

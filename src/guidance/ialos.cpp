@@ -24,7 +24,7 @@ Ialos::Ialos(Path path, IalosParams p) : path_(std::move(path)), p_(p) {
 }
 
 void Ialos::reset(double theta0, double beta_hat0, double psi_reference) {
-  s_ = {theta0, beta_hat0, psi_reference, 0.0, false};
+  s_ = {theta0, beta_hat0, psi_reference, 0.0, false, {}};
 }
 
 IalosOutput Ialos::evaluate(const Measurement& m, double side_force) const {
@@ -48,10 +48,12 @@ IalosOutput Ialos::evaluate(const Measurement& m, double side_force) const {
       // compensation by about its time constant, and the preview takes that back on a path
       // whose curvature changes (a sine, a corner's ends).
       const double ahead = p_.sideslip_preview_time * o.U / f.path_speed;
-      const double kappa = ahead > 0.0 ? curvature(coxswain::evaluate(path_, s_.theta + ahead))
-                                       : f.dgamma_dtheta / f.path_speed;
+      const double kappa =
+          ahead > 0.0 ? curvature_at(path_, s_.theta + ahead) : f.dgamma_dtheta / f.path_speed;
       const double v_max = u * std::tan(p_.beta_max > 0.0 ? p_.beta_max : 1.0);
-      const double v = steady_turn_sway(p_.sway_params, p_.sway_terms, u, kappa, v_max, side_force);
+      o.steady_sway = s_.steady_sway;
+      const double v = steady_turn_sway_near(p_.sway_params, p_.sway_terms, u, kappa, v_max,
+                                             side_force, o.steady_sway);
       o.beta_m_raw = u > 0.0 ? std::atan(v / u) : 0.0;
     } else {
       const double bm = std::atan(m.v / u);
@@ -83,6 +85,7 @@ void Ialos::advance(const IalosOutput& out, double h, bool freeze_beta) {
   if (!freeze_beta) s_.beta_hat += h * out.beta_hat_dot;  // eq. (18), forward Euler
   if (p_.beta_max > 0.0) s_.beta_hat = clamp(s_.beta_hat, -p_.beta_max, p_.beta_max);
   s_.psi_d_unwrapped = out.psi_d_unwrapped;
+  s_.steady_sway = out.steady_sway;
   if (p_.sideslip_filter_time > 0.0) {  // first-order low pass, exact for a held input
     if (!s_.beta_m_started) {
       s_.beta_m_filtered = out.beta_m_raw;

@@ -103,6 +103,25 @@ PathPoint PolylinePath::eval(double theta) const {
   return {px, py, tx, ty, -g.kappa * ty, g.kappa * tx};
 }
 
+double PolylinePath::curvature(double theta) const {
+  auto it = std::upper_bound(segments_.begin(), segments_.end(), theta,
+                             [](double t, const Segment& g) { return t < g.s0; });
+  return (it == segments_.begin() ? segments_.front() : *(it - 1)).kappa;
+}
+
+double curvature_at(const Path& path, double theta) {
+  struct Visitor {
+    double theta;
+    double operator()(const StraightLine&) const { return 0.0; }
+    double operator()(const CirclePath& c) const {
+      return c.radius > 0.0 ? (c.clockwise ? 1.0 : -1.0) / c.radius : 0.0;
+    }
+    double operator()(const PolylinePath& p) const { return p.curvature(theta); }
+    double operator()(const SineCurve& s) const { return coxswain::curvature(s.eval(theta)); }
+  };
+  return std::visit(Visitor{theta}, path);
+}
+
 PathPoint evaluate(const Path& path, double theta) {
   return std::visit([theta](const auto& p) { return p.eval(theta); }, path);
 }

@@ -98,20 +98,76 @@ SteadyTurn steady_turn(const VesselParams& p, const ManeuveringTerms& t, double 
 
 double steady_turn_sway(const VesselParams& p, const ManeuveringTerms& t, double u, double kappa,
                         double v_max, double side_force, int iterations) {
-  const ModelDeviation none{};
-  const SwayBalance balance{p, t, none, u, kappa};
-  const double force = side_force / p.m22;
-  const auto g = [&](double v) { return balance(v) + force; };
+  // Without deviation g(v) = n_v / m22 (the m23 terms of f_v and f_r cancel), so the sway row's
+  // numerator plus the force has the same root.
+  const auto g = [&](double v) {
+    return sway_numerator(p, t, u, v, kappa * std::sqrt(u * u + v * v)) + side_force;
+  };
   const double g0 = g(0.0);
   if (g0 == 0.0 || !std::isfinite(g0) || !(v_max > 0.0) || !std::isfinite(v_max)) return 0.0;
-  const double side = g0 > 0.0 ? v_max : -v_max;   // g falls with v: the root lies where g0 points
-  if ((g(side) > 0.0) == (g0 > 0.0)) return side;  // no root within the allowed sideslip
-  double a = 0.0, b = side;
-  for (int i = 0; i < iterations; ++i) {
-    const double m = 0.5 * (a + b);
-    ((g(m) > 0.0) == (g0 > 0.0) ? a : b) = m;
+  const double side = g0 > 0.0 ? v_max : -v_max;  // g falls with v: the root lies where g0 points
+  double a = 0.0, b = side, ga = g0, gb = g(side);
+  if ((gb > 0.0) == (g0 > 0.0)) return side;  // no root within the allowed sideslip
+  // The Illinois variant of regula falsi: the bracket [a, b] kept, the stale end's value halved
+  // so that both ends move; a few evaluations where bisection needs thirty.
+  const double tolerance = 1e-10 * v_max;  // a sideslip to about 1e-10 rad
+  for (int i = 0; i < iterations && std::abs(b - a) > tolerance; ++i) {
+    const double c = b - gb * (b - a) / (gb - ga);
+    const double gc = g(c);
+    if (gc == 0.0) return c;
+    if ((gc > 0.0) != (gb > 0.0)) {
+      a = b;
+      ga = gb;
+    } else {
+      ga *= 0.5;
+    }
+    b = c;
+    gb = gc;
   }
-  return 0.5 * (a + b);
+  return b;
+}
+
+double steady_turn_sway_near(const VesselParams& p, const ManeuveringTerms& t, double u,
+                             double kappa, double v_max, double side_force, SwayGuess& guess) {
+  const auto g = [&](double v) {
+    return sway_numerator(p, t, u, v, kappa * std::sqrt(u * u + v * v)) + side_force;
+  };
+  const double tolerance = 1e-10 * v_max;
+  if (std::isfinite(guess.v) && std::abs(guess.v) <= v_max && v_max > 0.0) {
+    double a = guess.v, ga = g(a);
+    // The first step on the last slope (a small secant when it is unknown). A Newton step of s
+    // from near the root leaves an error of about s times the slope's relative error: a step
+    // under 1e-4 v_max is taken without evaluating g again (the slope kept), which is the
+    // common case from period to period (to within 1e-4 rad of sideslip for a slope off by 2x).
+    double slope = guess.slope;
+    if (slope < 0.0 && std::abs(ga / slope) <= 1e-4 * v_max) {
+      guess.v = a - ga / slope;
+      return guess.v;
+    }
+    double b = slope < 0.0 ? a - ga / slope : a + (a >= 0.0 ? -1e-3 : 1e-3) * v_max;
+    for (int i = 0; i < 4 && std::abs(b) <= v_max; ++i) {
+      if (std::abs(b - a) <= tolerance) {
+        guess = {b, slope};
+        return b;
+      }
+      const double gb = g(b);
+      if (gb == ga) break;
+      slope = (gb - ga) / (b - a);
+      if (gb == 0.0 || !(slope < 0.0)) {
+        if (gb == 0.0 && slope < 0.0) {
+          guess = {b, slope};
+          return b;
+        }
+        break;
+      }
+      a = b;
+      ga = gb;
+      b = a - ga / slope;
+    }
+  }
+  const double v = steady_turn_sway(p, t, u, kappa, v_max, side_force);
+  guess = {v, 0.0};
+  return v;
 }
 
 double steady_surge_thrust(const VesselParams& p, double u, const ModelDeviation& dev) {

@@ -12,6 +12,7 @@
 #include "coxswain/guidance/path_frame.hpp"
 #include "coxswain/path/path.hpp"
 #include "coxswain/vessel/maneuvering_model.hpp"
+#include "coxswain/vessel/steady_state.hpp"
 
 namespace coxswain {
 
@@ -41,6 +42,7 @@ struct IalosState {
                                  // reference the first psi_d is unwrapped against
   double beta_m_filtered = 0.0;  // the low-passed compensated sideslip (rad), sideslip_filter_time
   bool beta_m_started = false;   // false until the first measurement has set beta_m_filtered
+  SwayGuess steady_sway;         // model sideslip: the last period's steady-turn sway, slope
 };
 
 /// Everything at the start of one period. Units: rad, rad/s, m, m/s, path-parameter units.
@@ -58,6 +60,7 @@ struct IalosOutput {
   double los_norm = 1.0;         // sqrt(Delta^2 + (y_e + Delta beta_hat)^2) (m), eqs. (18)-(25)
   double beta_m = 0.0;           // sideslip subtracted from psi_d (0 unless compensated)
   double beta_m_raw = 0.0;       // this period's sideslip (measured or the model's), unfiltered
+  SwayGuess steady_sway;         // model sideslip: this period's steady-turn sway, slope
 };
 
 class Ialos {

@@ -50,6 +50,8 @@ class PolylinePath {
   /// leg), a reversal (a 180 degree turn) or corner_radius < 0.
   PolylinePath(std::vector<Waypoint> waypoints, double corner_radius);
   PathPoint eval(double theta) const;
+  /// The signed curvature at theta: its segment's (0 on a leg, +-1/R on a fillet).
+  double curvature(double theta) const;
   double length() const { return total_length_; }
   const std::vector<Waypoint>& waypoints() const { return waypoints_; }
   double corner_radius() const { return corner_radius_; }
@@ -87,6 +89,10 @@ const char* path_type_name(const Path& path);
 /// Signed curvature at a point, (x' y'' - y' x'') / |p'|^3 (1/m): > 0 where the path turns
 /// clockwise seen from above (to starboard, NED), 0 on straight parts.
 double curvature(const PathPoint& p);
+
+/// curvature(evaluate(path, theta)) without evaluating the point where the path type knows it:
+/// 0 on a line, +-1/R on a circle, the segment's on a polyline (a sine evaluates).
+double curvature_at(const Path& path, double theta);
 
 /// Largest |curvature| over theta in [lo, hi], sampled every `step` of theta and at hi: exact
 /// for lines and circles, and for a polyline's fillets whenever `step` is below their length.

@@ -59,12 +59,24 @@ SteadyTurn steady_turn(const VesselParams& p, const ManeuveringTerms& t, double 
 /// The sway v of the general model's steady turn (the g(v) = 0 of steady_turn() above, no
 /// deviation) at surge speed u on curvature kappa under a constant side force b_v (N) besides,
 /// g(v) + b_v / m22 = 0; cheap enough for a control period: the root between 0 and +-v_max on
-/// the side g(0) points to, by `iterations` bisections (g decreases with v wherever the sway
-/// damping is positive). When g keeps its sign up to v_max, +-v_max: the turn needs more
-/// sideslip than the caller allows. For diagonal terms, b_v = 0 and small sideslip this is
-/// -m11 u r / d22, the closed form's v.
+/// the side g(0) points to, by regula falsi (Illinois) to 1e-10 v_max in at most `iterations`
+/// steps (g decreases with v wherever the sway damping outweighs the turn's growth with U). When g
+/// keeps its sign up to v_max, +-v_max: the turn needs more sideslip than the caller allows. For
+/// diagonal terms, b_v = 0 and small sideslip this is -m11 u r / d22, the closed form's v.
 double steady_turn_sway(const VesselParams& p, const ManeuveringTerms& t, double u, double kappa,
                         double v_max, double side_force = 0.0, int iterations = 30);
+
+/// The last root and the balance's slope there, for steady_turn_sway_near().
+struct SwayGuess {
+  double v = 0.0;      // m/s
+  double slope = 0.0;  // dg/dv (N s/m); 0: unknown
+};
+
+/// The same root found from the last period's (`guess`, updated): a Newton step on the known
+/// slope, then secant steps, which converge in two evaluations while the turn changes slowly;
+/// steady_turn_sway() when they do not converge within [-v_max, v_max].
+double steady_turn_sway_near(const VesselParams& p, const ManeuveringTerms& t, double u,
+                             double kappa, double v_max, double side_force, SwayGuess& guess);
 
 /// What following a path at surge speed u costs in steady state, in the worst case over the
 /// path: the steady turn at its largest curvature plus the largest disturbance on each axis.
