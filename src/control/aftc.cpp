@@ -172,10 +172,10 @@ double AftcController::external_side_force(const Measurement& m, const FcdoEstim
   if (!model_sideslip_) return 0.0;
   // The FCDO's lumped sway force d_v, eq. (29), holds what the diagonal nominal model leaves out
   // besides the external force b_v. The sway row of the full model, m22 v' + m23 r' = n_v + b_v,
-  // against the observer's m22 v' = m22 f_v + d_v: b_v = d_v - (n_v - m22 f_v) + m23 r', with n
-  // = M f of the nominal terms and r' the observer's own yaw acceleration f_r + (tau_r + d_r) /
-  // m33 (tau_r the last applied moment). Without m23 r' the yaw loop's fast motion would come
-  // back through the compensation into psi_d.
+  // against the observer's m22 v' = m22 f_v + d_v: b_v = d_v - (n_v - m22 f_v) + m23 r', with
+  // n_v the nominal terms' sway row (sway_numerator()), f of the diagonal model, and r' the
+  // observer's own yaw acceleration f_r + (tau_r + d_r) / m33 (tau_r the last applied moment).
+  // Without m23 r' the yaw loop's fast motion would come back through the compensation into psi_d.
   const VesselParams& M = ctx_.nominal;
   const ManeuveringTerms& t = ctx_.nominal_terms;
   const NominalAccel diag = nominal_accel(M, m.u, m.v, m.r);

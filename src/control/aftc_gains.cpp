@@ -119,8 +119,8 @@ void robust_values(AftcParams& p, const ControllerContext& ctx) {
   rule(p.k_r, 3.0 * p.k_psi * M.m33);
   rule(p.k_u, p.k_psi * M.m11);
   // r_d within what the vessel can turn at: the steady yaw rate of 80 % of the yaw moment, the
-  // rate of a turn of radius L / 2 at u_d, and the rate whose steady sideslip m11 r / d22 is
-  // 0.5 rad (the sway balance m11 u r + d22 v = 0 of eq. 4).
+  // rate of a turn of radius L / 2 at u_d, and the rate whose steady sideslip is 0.5 rad (m11 r /
+  // d22 from the sway balance m11 u r + d22 v = 0 of eq. 4; the general model's own steady turn).
   rule(p.r_d_max, std::min({0.8 * tau_r / M.d33, 2.0 * u_d / L,
                             yaw_rate_at_sideslip(M, ctx.nominal_terms, u_d, 0.5)}));
 

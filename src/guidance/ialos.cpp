@@ -21,6 +21,7 @@ Ialos::Ialos(Path path, IalosParams p) : path_(std::move(path)), p_(p) {
     throw std::invalid_argument("sideslip_filter_time must be a finite number >= 0");
   if (!(p_.sideslip_preview_time >= 0.0) || !std::isfinite(p_.sideslip_preview_time))
     throw std::invalid_argument("sideslip_preview_time must be a finite number >= 0");
+  tan_beta_max_ = std::tan(p_.beta_max > 0.0 ? p_.beta_max : 1.0);
 }
 
 void Ialos::reset(double theta0, double beta_hat0, double psi_reference) {
@@ -50,7 +51,7 @@ IalosOutput Ialos::evaluate(const Measurement& m, double side_force) const {
       const double ahead = p_.sideslip_preview_time * o.U / f.path_speed;
       const double kappa =
           ahead > 0.0 ? curvature_at(path_, s_.theta + ahead) : f.dgamma_dtheta / f.path_speed;
-      const double v_max = u * std::tan(p_.beta_max > 0.0 ? p_.beta_max : 1.0);
+      const double v_max = u * tan_beta_max_;
       o.steady_sway = s_.steady_sway;
       const double v = steady_turn_sway_near(p_.sway_params, p_.sway_terms, u, kappa, v_max,
                                              side_force, o.steady_sway);

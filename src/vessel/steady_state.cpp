@@ -96,13 +96,28 @@ SteadyTurn steady_turn(const VesselParams& p, const ManeuveringTerms& t, double 
   return out;
 }
 
+namespace {
+
+/// The sway row's balance of a steady turn without deviation, n_v(u, v, kappa U) + b_v: the
+/// root of g(v) = n_v / m22 (the m23 terms of f_v and f_r cancel) with the side force besides.
+struct HeldTurnBalance {
+  HeldTurnBalance(const VesselParams& p_, const ManeuveringTerms& t_, double u_, double kappa_,
+                  double side_force_)
+      : p(p_), t(t_), u(u_), kappa(kappa_), side_force(side_force_), extra(t_.extra_damping()) {}
+  double operator()(double v) const {
+    return sway_numerator(p, t, u, v, kappa * std::sqrt(u * u + v * v), extra) + side_force;
+  }
+  const VesselParams& p;
+  const ManeuveringTerms& t;
+  double u, kappa, side_force;
+  bool extra;  // t.extra_damping(), tested once
+};
+
+}  // namespace
+
 double steady_turn_sway(const VesselParams& p, const ManeuveringTerms& t, double u, double kappa,
                         double v_max, double side_force, int iterations) {
-  // Without deviation g(v) = n_v / m22 (the m23 terms of f_v and f_r cancel), so the sway row's
-  // numerator plus the force has the same root.
-  const auto g = [&](double v) {
-    return sway_numerator(p, t, u, v, kappa * std::sqrt(u * u + v * v)) + side_force;
-  };
+  const HeldTurnBalance g{p, t, u, kappa, side_force};
   const double g0 = g(0.0);
   if (g0 == 0.0 || !std::isfinite(g0) || !(v_max > 0.0) || !std::isfinite(v_max)) return 0.0;
   const double side = g0 > 0.0 ? v_max : -v_max;  // g falls with v: the root lies where g0 points
@@ -129,21 +144,18 @@ double steady_turn_sway(const VesselParams& p, const ManeuveringTerms& t, double
 
 double steady_turn_sway_near(const VesselParams& p, const ManeuveringTerms& t, double u,
                              double kappa, double v_max, double side_force, SwayGuess& guess) {
-  const auto g = [&](double v) {
-    return sway_numerator(p, t, u, v, kappa * std::sqrt(u * u + v * v)) + side_force;
-  };
+  const HeldTurnBalance g{p, t, u, kappa, side_force};
   const double tolerance = 1e-10 * v_max;
   if (std::isfinite(guess.v) && std::abs(guess.v) <= v_max && v_max > 0.0) {
-    double a = guess.v, ga = g(a);
-    // The first step on the last slope (a small secant when it is unknown). A Newton step of s
-    // from near the root leaves an error of about s times the slope's relative error: a step
-    // under 1e-4 v_max is taken without evaluating g again (the slope kept), which is the
-    // common case from period to period (to within 1e-4 rad of sideslip for a slope off by 2x).
-    double slope = guess.slope;
+    double a = guess.v, ga = g(a), slope = guess.slope;
+    // A Newton step of s on the last slope leaves an error of about s times the slope's relative
+    // error: a step under 1e-4 v_max is taken without evaluating g again (the slope kept), the
+    // common case from period to period (within 1e-4 rad of sideslip for a slope off by 2x).
     if (slope < 0.0 && std::abs(ga / slope) <= 1e-4 * v_max) {
       guess.v = a - ga / slope;
       return guess.v;
     }
+    // Else secant steps, the first on the last slope (a small one when it is unknown).
     double b = slope < 0.0 ? a - ga / slope : a + (a >= 0.0 ? -1e-3 : 1e-3) * v_max;
     for (int i = 0; i < 4 && std::abs(b) <= v_max; ++i) {
       if (std::abs(b - a) <= tolerance) {
@@ -153,12 +165,10 @@ double steady_turn_sway_near(const VesselParams& p, const ManeuveringTerms& t, d
       const double gb = g(b);
       if (gb == ga) break;
       slope = (gb - ga) / (b - a);
-      if (gb == 0.0 || !(slope < 0.0)) {
-        if (gb == 0.0 && slope < 0.0) {
-          guess = {b, slope};
-          return b;
-        }
-        break;
+      if (!(slope < 0.0)) break;  // not where g falls: leave it to the bracketing search
+      if (gb == 0.0) {
+        guess = {b, slope};
+        return b;
       }
       a = b;
       ga = gb;

@@ -81,12 +81,12 @@ void visit_params(V& v, ManeuveringTerms& t) {
   v.number("d33_rr", t.d33_rr, nonneg, "kg m^2 s", "cubic yaw damping, -N_rrr");
 }
 
-/// The sway row of -C(nu) nu - D(nu) nu (N): what M nu' is on the sway axis without input. The
-/// same operations as maneuvering_accel() below, so the same double.
+/// The sway row of -C(nu) nu - D(nu) nu (N): what M nu' is on the sway axis without input, with
+/// `extra` = t.extra_damping() given (maneuvering_accel() tests it once for all three rows).
 inline double sway_numerator(const VesselParams& p, const ManeuveringTerms& t, double u, double v,
-                             double r) {
+                             double r, bool extra) {
   double n_v = -p.m11 * u * r - p.d22 * v;
-  if (t.extra_damping()) {
+  if (extra) {
     const double av = std::abs(v), ar = std::abs(r);
     n_v -= (t.d22_v * av + t.d22_r * ar + t.d22_vv * v * v) * v +
            (t.d23 + t.d23_v * av + t.d23_r * ar) * r;
@@ -94,19 +94,27 @@ inline double sway_numerator(const VesselParams& p, const ManeuveringTerms& t, d
   return n_v;
 }
 
+/// The same, testing t.extra_damping() itself; the same operations as maneuvering_accel() below,
+/// so the same double.
+inline double sway_numerator(const VesselParams& p, const ManeuveringTerms& t, double u, double v,
+                             double r) {
+  return sway_numerator(p, t, u, v, r, t.extra_damping());
+}
+
 /// f = M^-1 (-C(nu) nu - D(nu) nu): the accelerations without input, what eq. (5) calls f. For
 /// a diagonal vessel the same operations as nominal_accel(), so the same doubles.
 inline NominalAccel maneuvering_accel(const VesselParams& p, const ManeuveringTerms& t, double u,
                                       double v, double r) {
   // eq. (5) numerators: -C(nu) nu - D_L nu of the diagonal model
+  const bool extra = t.extra_damping();
   double n_u = p.m22 * v * r - p.d11 * u;
-  const double n_v = sway_numerator(p, t, u, v, r);
+  const double n_v = sway_numerator(p, t, u, v, r, extra);
   double n_r = (p.m11 - p.m22) * u * v - p.d33 * r;
   if (t.m23 != 0.0) {  // Coriolis-centripetal terms of m23 (the C(nu) nu above)
     n_u += t.m23 * r * r;
     n_r -= t.m23 * u * r;
   }
-  if (t.extra_damping()) {  // D(nu) nu beyond D_L's diagonal (Skjetne et al. 2004)
+  if (extra) {  // D(nu) nu beyond D_L's diagonal (Skjetne et al. 2004)
     const double au = std::abs(u), av = std::abs(v), ar = std::abs(r);
     n_u -= (t.d11_u * au + t.d11_uu * u * u) * u;
     n_r -= (t.d32 + t.d32_v * av + t.d32_r * ar) * v +
