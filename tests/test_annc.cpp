@@ -1,6 +1,7 @@
 // Tests of the ANNC comparison controller (docs/annc.md, equations (A1)-(A19)).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -189,6 +190,65 @@ TEST(AnncController, RandomAndExtremeSequencesGiveFiniteCommands) {
     EXPECT_EQ(in_envelope_faults, 0);
     EXPECT_GT(faults, 0);  // the overflow guard was exercised
   }
+}
+
+// The networks' one pass per period (AnncController::network_pass) against (A10), (A12)-(A13)
+// written out: over a run of random in-envelope measurements, each period's nn = W^T S, the
+// weights' norms and the stepped weights, from the weights held before the period.
+TEST(AnncController, NetworkPassEqualsTheAdaptiveLawsTermByTerm) {
+  ControllerContext ctx = straight_context();
+  const AnncParams p;
+  AnncController c(ctx, p);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> pos(-20, 20), ang(-kPi, kPi), uu(-2, 2), vv(-1, 1),
+      rr(-1, 1);
+  c.reset(on_path(0.0, 0.0));
+  AnncRbfBasis::Vector s{};
+  double worst = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    const Measurement m{0.01 * k, pos(rng), pos(rng), ang(rng), uu(rng), vv(rng), rr(rng)};
+    const AnncController::State before = c.state();
+    const double z2 = m.r - c.alpha_f(), z_u = m.u - ctx.u_d;  // (A8), (A11): r_d = alpha_f
+    c.update(m);
+    ASSERT_FALSE(c.fault());
+    c.basis().evaluate(m.u, m.v, m.r, s);
+    double nn_u = 0.0, nn_r = 0.0;
+    for (std::size_t i = 0; i < AnncRbfBasis::kNodes; ++i) {
+      nn_u += before.W_u[i] * s[i];
+      nn_r += before.W_r[i] * s[i];
+      const double wu = before.W_u[i] + 0.01 * (p.gamma_u * s[i] * z_u - p.sigma_u * before.W_u[i]);
+      const double wr = before.W_r[i] + 0.01 * (p.gamma_r * s[i] * z2 - p.sigma_r * before.W_r[i]);
+      worst = std::max({worst, std::abs(c.state().W_u[i] - wu) / (1 + std::abs(wu)),
+                        std::abs(c.state().W_r[i] - wr) / (1 + std::abs(wr))});
+    }
+    const auto sig = c.signal_values();
+    ASSERT_NEAR(sig[AnncController::kNnU], nn_u, 1e-12 * (1 + std::abs(nn_u)));
+    ASSERT_NEAR(sig[AnncController::kNnR], nn_r, 1e-12 * (1 + std::abs(nn_r)));
+    ASSERT_NEAR(sig[AnncController::kWuNorm], norm(before.W_u), 1e-12 * (1 + norm(before.W_u)));
+    ASSERT_NEAR(sig[AnncController::kWrNorm], norm(before.W_r), 1e-12 * (1 + norm(before.W_r)));
+  }
+  EXPECT_LT(worst, 1e-13);
+  EXPECT_GT(norm(c.state().W_u), 1.0);  // the weights did move: the comparison is not of zeros
+}
+
+// A finite measurement whose weight step could overflow (|z_u| = 1e300, h gamma_u |z_u| = 3e300
+// beyond the bound 1e300 of network_pass) is refused: fault, safe command, no weight touched.
+TEST(AnncController, WeightStepPastTheFiniteBoundIsRefused) {
+  ControllerContext ctx = straight_context();
+  AnncController c(ctx, AnncParams{});
+  const Measurement good = on_path(0.0, 5.0, 0.5);
+  c.reset(good);
+  for (int k = 0; k < 10; ++k) c.update(on_path(0.01 * k, 5.0, 0.5));
+  const AnncController::State before = c.state();
+  Measurement bad = good;
+  bad.u = 1e300;
+  const Wrench w = c.update(bad);
+  EXPECT_TRUE(c.fault());
+  EXPECT_EQ(w.tau_u, 0.0);
+  EXPECT_EQ(c.state().W_u, before.W_u);
+  EXPECT_EQ(c.state().W_r, before.W_r);
+  c.update(good);
+  EXPECT_FALSE(c.fault());
 }
 
 TEST(AnncController, NanMeasurementGivesSafeCommandAndFault) {

@@ -17,23 +17,46 @@ struct RangeChecker {
   void flag(const char*, bool, const char*) {}
 };
 
-double dot(const AnncRbfBasis::Vector& a, const AnncRbfBasis::Vector& b) {
-  double s = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
-  return s;
-}
-
-double norm(const AnncRbfBasis::Vector& a) {
-  return std::sqrt(dot(a, a));
-}
-
-bool all_finite(const AnncRbfBasis::Vector& a) {
-  for (double x : a)
-    if (!std::isfinite(x)) return false;
-  return true;
-}
-
 }  // namespace
+
+AnncController::NetworkPass AnncController::network_pass(const State& x, double z_u, double z2,
+                                                         double h, State& next) const {
+  const AnncParams& p = params_;
+  NetworkPass out;
+  for (std::size_t i = 0; i < AnncRbfBasis::kNodes; ++i) {  // the sums, in node order
+    const double wu = x.W_u[i], wr = x.W_r[i], si = s_[i];
+    out.u += wu * si;
+    out.r += wr * si;
+    out.norm2_u += wu * wu;
+    out.norm2_r += wr * wr;
+  }
+  // The steps, with no sum in the loop (the compiler packs two nodes per instruction).
+  for (std::size_t i = 0; i < AnncRbfBasis::kNodes; ++i) {
+    next.W_u[i] = x.W_u[i] + h * (p.gamma_u * s_[i] * z_u - p.sigma_u * x.W_u[i]);  // (A12)
+    next.W_r[i] = x.W_r[i] + h * (p.gamma_r * s_[i] * z2 - p.sigma_r * x.W_r[i]);   // (A13)
+  }
+  // Every stepped weight is finite when this bound is: the weights held are (a step is kept only
+  // then), 0 <= S <= 1 and 0 <= h sigma <= 1 (checked at construction), so
+  // |W + h (gamma S z - sigma W)| <= |W| (1 - h sigma) + h gamma |z| <= norm(W) + h gamma |z|.
+  // Conservative: it refuses a step that a test per weight would keep only where the weights or
+  // h gamma |z| pass 1e300 or the norm overflows (weights beyond 1e154), far outside any envelope.
+  constexpr double kFinite = 1e300;  // far below the overflow at 1.8e308, rounding included
+  out.weights_finite = std::sqrt(out.norm2_u) + h * p.gamma_u * std::abs(z_u) < kFinite &&
+                       std::sqrt(out.norm2_r) + h * p.gamma_r * std::abs(z2) < kFinite;
+  return out;
+}
+
+AnncController::NetworkPass AnncController::frozen_network(const State& x, State& next) {
+  NetworkPass out;  // nn = 0 (ablation use_nn: false); the weights stay as they are
+  for (std::size_t i = 0; i < AnncRbfBasis::kNodes; ++i) {
+    out.norm2_u += x.W_u[i] * x.W_u[i];
+    out.norm2_r += x.W_r[i] * x.W_r[i];
+  }
+  next.W_u = x.W_u;
+  next.W_r = x.W_r;
+  out.weights_finite = true;
+  return out;
+}
 
 void AnncParams::validate() const {
   RangeChecker check;
@@ -46,14 +69,15 @@ AnncRbfBasis::AnncRbfBasis(double u_span, double v_span, double r_span, double w
   for (std::size_t d = 0; d < 3; ++d) {
     const double spacing = 2.0 * span_[d] / static_cast<double>(kPerAxis - 1);
     inv_width_[d] = 1.0 / (width * spacing);
+    for (std::size_t i = 0; i < kPerAxis; ++i)
+      centre_[d][i] = -span_[d] + 2.0 * span_[d] * static_cast<double>(i) / (kPerAxis - 1);
   }
 }
 
 std::array<double, 3> AnncRbfBasis::centre(std::size_t n) const {
   const std::size_t idx[3] = {n / (kPerAxis * kPerAxis), (n / kPerAxis) % kPerAxis, n % kPerAxis};
   std::array<double, 3> c{};
-  for (std::size_t d = 0; d < 3; ++d)
-    c[d] = -span_[d] + 2.0 * span_[d] * static_cast<double>(idx[d]) / (kPerAxis - 1);
+  for (std::size_t d = 0; d < 3; ++d) c[d] = centre_[d][idx[d]];
   return c;
 }
 
@@ -62,10 +86,8 @@ void AnncRbfBasis::evaluate(double u, double v, double r, Vector& s) const {
   const double x[3] = {u, v, r};
   double g[3][kPerAxis];
   for (std::size_t d = 0; d < 3; ++d)
-    for (std::size_t i = 0; i < kPerAxis; ++i) {
-      const double c = -span_[d] + 2.0 * span_[d] * static_cast<double>(i) / (kPerAxis - 1);
-      g[d][i] = std::exp(-square((x[d] - c) * inv_width_[d]));
-    }
+    for (std::size_t i = 0; i < kPerAxis; ++i)
+      g[d][i] = std::exp(-square((x[d] - centre_[d][i]) * inv_width_[d]));
   for (std::size_t i = 0; i < kPerAxis; ++i)
     for (std::size_t j = 0; j < kPerAxis; ++j) {
       const double gij = g[0][i] * g[1][j];
@@ -102,7 +124,8 @@ AnncController::AnncController(ControllerContext ctx, AnncParams params)
 }
 
 void AnncController::reset(const Measurement& m) {
-  state_ = State{};
+  states_[0] = states_[1] = State{};
+  current_ = 0;
   aux_u_.reset(0.0);
   aux_r_.reset(0.0);
   psi_filter_.reset(0.0);
@@ -110,10 +133,11 @@ void AnncController::reset(const Measurement& m) {
   fault_ = false;
   for (double* s = signals(); s != signals() + kSignalCount; ++s) *s = 0.0;
   if (!(std::isfinite(m.x) && std::isfinite(m.y) && std::isfinite(m.psi))) return;
-  state_.theta = initial_theta(ctx_.path, m.x, m.y);
+  State& x = states_[0];
+  x.theta = initial_theta(ctx_.path, m.x, m.y);
   // Filters start at their inputs, so that no boundary-layer error (and no derivative kick)
   // exists at t = 0: psi_dc(0) = psi_d(0), alpha_f(0) = alpha_r(0) with psi_dc_dot(0) = 0.
-  const PathFrame f = path_frame(ctx_.path, state_.theta, m.x, m.y);
+  const PathFrame f = path_frame(ctx_.path, x.theta, m.x, m.y);
   const double psi_d =
       wrap_to_pi(leaky_alos_law(f.gamma_p, f.y_e, params_.lookahead, 0.0, 0.0, 0.0).psi_d);  // (A1)
   psi_filter_.reset(psi_d);
@@ -125,7 +149,7 @@ Wrench AnncController::update(const Measurement& m) {
   const AnncParams& p = params_;
   const VesselParams& mp = ctx_.nominal;
   const double h = ctx_.control_period;
-  const State& x = state_;
+  const State& x = states_[current_];
 
   // ---- Outputs from the current states -------------------------------------------------------
   // Guidance: ALOS (A1) with the path variable of eq. (19).
@@ -150,26 +174,28 @@ Wrench AnncController::update(const Measurement& m) {
   const double u_d_dot = sp.du_ds * theta_dot;  // theta is arc length on a waypoint path
   const double z_u = m.u - sp.u_d;              // (A11)
 
-  // RBF networks (A9)-(A10): nn = W^T S(X), X = (u, v, r).
+  // RBF networks (A9)-(A13): nn = W^T S(X) at X = (u, v, r) from the current weights, their
+  // norms (signals) and the weights' forward-Euler step into the other state buffer, made current
+  // below only if all is finite. The sums run in node order: the same numbers as one loop each.
   basis_.evaluate(m.u, m.v, m.r, s_);
-  const double nn_u = p.use_nn ? dot(x.W_u, s_) : 0.0;
-  const double nn_r = p.use_nn ? dot(x.W_r, s_) : 0.0;
+  State& next = states_[current_ ^ 1];
+  const NetworkPass nn = p.use_nn ? network_pass(x, z_u, z2, h, next) : frozen_network(x, next);
 
   // ---- Commands (A14)-(A15) ---------------------------------------------------------------------
   const NominalAccel fa = nominal_accel(mp, m.u, m.v, m.r);  // eq. (5), nominal model only
   const double zeta_u = aux_u_.value(), zeta_r = aux_r_.value();
   Wrench cmd;
-  cmd.tau_r = -p.k_r * z2 - z1 + mp.m33 * rd.d1 - mp.m33 * fa.f_r - nn_r +
+  cmd.tau_r = -p.k_r * z2 - z1 + mp.m33 * rd.d1 - mp.m33 * fa.f_r - nn.r +
               mp.m33 * p.k_zeta_r * zeta_r;                                          // (A14)
-  cmd.tau_u = -p.k_u * z_u - mp.m11 * fa.f_u - nn_u + mp.m11 * p.k_zeta_u * zeta_u;  // (A15)
+  cmd.tau_u = -p.k_u * z_u - mp.m11 * fa.f_u - nn.u + mp.m11 * p.k_zeta_u * zeta_u;  // (A15)
   if (u_d_dot != 0.0) cmd.tau_u += mp.m11 * u_d_dot;  // (A15) with u_d' (docs/paths.md)
 
   // Delta_tau = sat(tau_c) - tau_c, eq. (6) and errata, with the controller's own limits.
   const Wrench applied = ctx_.achievable(cmd);
 
   // ---- Advance every state by one forward-Euler step (into copies, committed below) ----------
-  State next = x;
   next.theta = x.theta + h * theta_dot;  // eq. (19)
+  next.beta_hat = x.beta_hat;
   if (p.adaptive_sideslip) {
     const double b = x.beta_hat + h * p.k_beta * law.drive;  // (A2)
     next.beta_hat = clamp(b, -p.beta_max, p.beta_max);       // projection, (A3)
@@ -178,12 +204,6 @@ Wrench AnncController::update(const Measurement& m) {
   psi_next.advance(psi_in, h);  // (A5)
   psi_next.set_state(wrap_to_pi(psi_next.state()));
   r_next.advance(alpha_r, h);  // (A7)
-  if (p.use_nn) {
-    for (std::size_t i = 0; i < AnncRbfBasis::kNodes; ++i) {
-      next.W_u[i] = x.W_u[i] + h * (p.gamma_u * s_[i] * z_u - p.sigma_u * x.W_u[i]);  // (A12)
-      next.W_r[i] = x.W_r[i] + h * (p.gamma_r * s_[i] * z2 - p.sigma_r * x.W_r[i]);   // (A13)
-    }
-  }
   FiniteTimeAuxiliary aux_u_next = aux_u_, aux_r_next = aux_r_;
   if (p.use_auxiliary) {
     aux_u_next.advance(applied.tau_u - cmd.tau_u, h);  // (A16)
@@ -196,7 +216,7 @@ Wrench AnncController::update(const Measurement& m) {
                       std::isfinite(next.theta) && std::isfinite(next.beta_hat) &&
                       std::isfinite(psi_next.state()) && std::isfinite(r_next.state()) &&
                       std::isfinite(aux_u_next.value()) && std::isfinite(aux_r_next.value()) &&
-                      all_finite(next.W_u) && all_finite(next.W_r);
+                      nn.weights_finite;
   if (!finite) {
     fault_ = true;
     return safe_command();
@@ -209,11 +229,11 @@ Wrench AnncController::update(const Measurement& m) {
   sig[kRd] = rd.value;
   sig[kZetaU] = zeta_u;
   sig[kZetaR] = zeta_r;
-  sig[kWuNorm] = norm(x.W_u);
-  sig[kWrNorm] = norm(x.W_r);
-  sig[kNnU] = nn_u;
-  sig[kNnR] = nn_r;
-  state_ = next;
+  sig[kWuNorm] = std::sqrt(nn.norm2_u);
+  sig[kWrNorm] = std::sqrt(nn.norm2_r);
+  sig[kNnU] = nn.u;
+  sig[kNnR] = nn.r;
+  current_ ^= 1;
   psi_filter_ = psi_next;
   r_filter_ = r_next;
   aux_u_ = aux_u_next;

@@ -130,6 +130,7 @@ class AnncRbfBasis {
  private:
   std::array<double, 3> span_{};
   std::array<double, 3> inv_width_{};  // 1 / (rbf_width * spacing) per axis
+  double centre_[3][kPerAxis]{};       // the grid's centres per axis, once (not every period)
 };
 
 class AnncController final : public Controller {
@@ -147,7 +148,7 @@ class AnncController final : public Controller {
     AnncRbfBasis::Vector W_u{};  // surge network weights (N), (A12)
     AnncRbfBasis::Vector W_r{};  // yaw network weights (N m), (A13)
   };
-  const State& state() const { return state_; }
+  const State& state() const { return states_[current_]; }
   double psi_dc() const { return psi_filter_.state(); }  // filtered psi_d (rad, wrapped), (A5)
   double alpha_f() const { return r_filter_.state(); }   // r_d (rad/s), (A7)
   double zeta_u() const { return aux_u_.value(); }       // surge auxiliary state (N s), (A16)
@@ -172,12 +173,22 @@ class AnncController final : public Controller {
  private:
   AnncParams params_;
   AnncRbfBasis basis_;
-  State state_;
+  // The state and the next period's, written in place of a copy (2 x 125 weights per network)
+  // and made current only when the whole step is finite.
+  State states_[2];
+  int current_ = 0;
   FirstOrderDerivativeFilter psi_filter_;  // (A5), input psi_d unwrapped next to its state
   FirstOrderDerivativeFilter r_filter_;    // (A7), input alpha_r
   FiniteTimeAuxiliary aux_u_, aux_r_;      // (A16)-(A17): eqs. (65), (52) with k_zeta0 = 0
   AnncRbfBasis::Vector s_{};               // workspace: basis values of the current period
-  SpeedProfile speed_;                     // u_d along the path (constant off waypoint paths)
+
+  struct NetworkPass {  // one period's network outputs (N, N m) and weight norms squared
+    double u = 0.0, r = 0.0, norm2_u = 0.0, norm2_r = 0.0;
+    bool weights_finite = true;  // every stepped weight finite
+  };
+  NetworkPass network_pass(const State& x, double z_u, double z2, double h, State& next) const;
+  static NetworkPass frozen_network(const State& x, State& next);
+  SpeedProfile speed_;  // u_d along the path (constant off waypoint paths)
 };
 
 }  // namespace coxswain
