@@ -359,7 +359,8 @@ TEST(AftcParams, KeysAreThePaperNames) {
                                              "nn_gain_max_u",
                                              "conditional_adaptation",
                                              "turn_slowdown",
-                                             "fcdo_power_layer"};
+                                             "fcdo_power_layer",
+                                             "heading_cross_weight"};
   EXPECT_EQ(std::set<std::string>(v.keys.begin(), v.keys.end()),
             std::set<std::string>(expected.begin(), expected.end()));
   EXPECT_EQ(v.keys.size(), expected.size());  // no key twice

@@ -257,9 +257,11 @@ Wrench AftcController::update(const Measurement& m) {
   st.phi_r = phi_yaw(m.u, m.v, m.r);                       // eq. (45)
   const double nn_r = p.use_nn ? M.m33 * theta_r_.feedback(st.phi_r, st.r_tilde) : 0.0;
   // eq. (54), errata: m33 * vartheta_c' (not theta_c'); m33 r_d' expands to
-  // -m33 k_psi (r - psi_dc') + m33 psi_dc'' - m33 vartheta_c'.
+  // -m33 k_psi (r - psi_dc') + m33 psi_dc'' - m33 vartheta_c'. The cross term -c psi_tilde with
+  // the paper's c = 1 unless heading_cross_weight says otherwise (docs/equations.md).
   const double tau_rc = -p.k_r * st.r_tilde + M.m33 * st.r_d_dot - d_hat.r - M.m33 * f.f_r - nn_r -
-                        st.psi_tilde + M.m33 * p.k_zeta_r * zeta_r_.value();
+                        p.heading_cross_weight * st.psi_tilde +
+                        M.m33 * p.k_zeta_r * zeta_r_.value();
 
   // ---- surge, eqs. (55), (61), (67); u_d' = 0 for a constant u_d (errata), else the speed
   // profile's (docs/paths.md): m11 u_d' enters eq. (67) from the derivative of eq. (55).

@@ -20,7 +20,9 @@ LyapunovTerms AftcLyapunovMonitor::compute(const AftcController& c, const Vessel
   // course gamma_p is not needed).
   const PathErrors f = path_errors(c.context().path, z.guidance.theta, s.x, s.y);
   const double beta_tilde = std::atan2(s.v, s.u) - z.guidance.beta_hat;
-  L.V_g = 0.5 * (square(f.x_e) + square(f.y_e)) + square(beta_tilde) / (2.0 * p.k_beta);
+  // Weighted by heading_cross_weight c with psi_tilde^2 / 2 below (the paper's c = 1).
+  const double c_w = p.heading_cross_weight;
+  L.V_g = c_w * (0.5 * (square(f.x_e) + square(f.y_e)) + square(beta_tilde) / (2.0 * p.k_beta));
 
   // eq. (30): p = M nu of the true state (M nominal, as the observer defines p).
   if (p.use_fcdo)
@@ -31,7 +33,7 @@ LyapunovTerms AftcLyapunovMonitor::compute(const AftcController& c, const Vessel
   const double psi_tilde = wrap_to_pi(s.psi - st.guidance.psi_d);
   const double r_tilde = s.r - st.r_d;
   const double Theta_r_tilde = theta_yaw_true(M, dev.k_r) - z.Theta_r_hat;
-  L.V_ra = 0.5 * square(psi_tilde) +
+  L.V_ra = 0.5 * c_w * square(psi_tilde) +
            0.5 * M.m33 * (square(r_tilde) + square(Theta_r_tilde) + square(z.zeta_r));
 
   // eq. (78): Theta_u of eq. (62) from the true deviation.

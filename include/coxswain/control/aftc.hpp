@@ -54,8 +54,11 @@ struct AftcParams {
   double k_s = 10.0;      // along-track gain (1/s), eq. (19)
 
   // Yaw, eqs. (38), (51)-(54).
-  double k_psi = kAuto;     // heading error gain (1/s), eq. (38); paper 12
-  double k_r = kAuto;       // yaw-rate error gain (N m s), eq. (54); paper 10
+  double k_psi = kAuto;  // heading error gain (1/s), eq. (38); paper 12
+  double k_r = kAuto;    // yaw-rate error gain (N m s), eq. (54); paper 10
+  // Weight c (N m/rad) of psi_tilde^2 / 2 and the guidance's terms in the Lyapunov function:
+  // the -c psi_tilde of eq. (54); the paper's 1 in both profiles (docs/equations.md).
+  double heading_cross_weight = 1.0;
   double c_r = 0.83;        // network gain, eqs. (51), (54)
   double sigma_r = 0.001;   // leakage of Theta_r_hat (1/s), eq. (51)
   double k_zeta_r = 0.01;   // auxiliary gain in the yaw law (1/(kg m^2 s)), eq. (54)
@@ -132,6 +135,9 @@ void visit_params(V& v, AftcParams& p) {
   v.number("k_s", p.k_s, pos, "1/s", "along-track gain of the path variable, eq. (19)");
   v.number("k_psi", p.k_psi, pos_a, "1/s", "heading error gain, eq. (38)");
   v.number("k_r", p.k_r, pos_a, "N m s", "yaw-rate error gain, eq. (54)");
+  v.number("heading_cross_weight", p.heading_cross_weight, pos, "N m/rad",
+           "c of -c psi_tilde in eq. (54): the weight of psi_tilde^2 / 2 and of the guidance's "
+           "terms in the Lyapunov function; the paper's 1; any c > 0 keeps the proof");
   v.number("c_r", p.c_r, pos, "-", "yaw network gain, eqs. (51), (54)");
   v.number("sigma_r", p.sigma_r, nonneg, "1/s", "leakage of Theta_r_hat, eq. (51)");
   v.number("k_zeta_r", p.k_zeta_r, nonneg, "1/(kg m^2 s)", "auxiliary gain in the yaw law, (54)");
