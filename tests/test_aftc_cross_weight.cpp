@@ -9,6 +9,7 @@
 #include "coxswain/control/aftc.hpp"
 #include "coxswain/experiment/run.hpp"
 #include "coxswain/scenario/scenario.hpp"
+#include "coxswain/sim/lyapunov_monitor.hpp"
 
 using namespace coxswain;
 
@@ -21,6 +22,8 @@ struct Extremes {
 Extremes extremes(const Recorder& rec, const std::string& column) {
   const std::size_t j = rec.column_index(column), n = rec.columns();
   Extremes e;
+  EXPECT_NE(j, Recorder::npos) << column;
+  if (j == Recorder::npos) return e;
   const auto data = rec.data();
   for (std::size_t i = j; i < data.size(); i += n) {
     e.max_abs = std::max(e.max_abs, std::abs(data[i]));
@@ -56,14 +59,41 @@ TEST(HeadingCrossWeight, EntersEq54AsMinusCTimesTheHeadingError) {
   EXPECT_EQ(AftcParams{}.heading_cross_weight, 1.0);
 }
 
+TEST(HeadingCrossWeight, TheLyapunovMonitorWeightsTheGuidanceAndHeadingTerms) {
+  // V = c (V_g + psi_tilde^2 / 2) + m33 (...) / 2 + ...: at the same truth and step, c = 2.5
+  // multiplies V_g by 2.5 and adds 1.5 psi_tilde^2 / 2 to V_ra; V_p and V_ua do not change.
+  const Scenario s = load_scenario_text(
+      "duration: 10\npath: {type: straight}\ncontroller: {type: aftc}\n", "cross-weight");
+  AftcParams p2 = s.controller.aftc;
+  p2.heading_cross_weight = 2.5;
+  AftcController c1(controller_context(s), s.controller.aftc), c2(controller_context(s), p2);
+  const Measurement m{0.0, 0.0, 5.0, 1.0, 0.5, 0.1, 0.05};
+  for (AftcController* c : {&c1, &c2}) {
+    c->reset(m);
+    c->update(m);
+  }
+  const VesselState truth{0.0, 5.0, 1.0, 0.5, 0.1, 0.05};
+  const ModelDeviation dev{0.1, 0.1, 0.1};
+  const LyapunovTerms a = AftcLyapunovMonitor::compute(c1, truth, dev);
+  const LyapunovTerms b = AftcLyapunovMonitor::compute(c2, truth, dev);
+  const double psi_tilde = wrap_to_pi(truth.psi - c1.last_step().guidance.psi_d);
+  ASSERT_GT(a.V_g, 1.0);
+  EXPECT_NEAR(b.V_g, 2.5 * a.V_g, 1e-12 * b.V_g);
+  EXPECT_NEAR(b.V_ra - a.V_ra, 1.5 * 0.5 * psi_tilde * psi_tilde, 1e-12 * (1.0 + b.V_ra));
+  EXPECT_EQ(b.V_p, a.V_p);
+  EXPECT_EQ(b.V_ua, a.V_ua);
+}
+
 TEST(HeadingCrossWeight, DampedWeightCalmsTheSmallHullsStart) {
   // The diagonal CyberShip II (m33 = 2.76 kg m^2, tau_r_max 1.5 N m) cruising at 0.1 m/s, 10 m off
-  // its line and heading across it (the field battery's case 1064): the paper's c = 1 N m/rad
+  // its line and heading away from it (psi_tilde = 163 degrees; the field battery's case 1064,
+  // mirrored): the paper's c = 1 N m/rad
   // against its derived k_psi = 0.096 1/s is stiffness c / m33 = 0.36 1/s^2, thirteen times the
   // designed k_psi k_r / m33 = 3 k_psi^2, a heading loop with damping 0.31: the yaw moment
   // saturates, the hull spins at 0.7 rad/s (r_d is bounded by 0.019) and its surge speed
   // reverses (0.72 rad/s, -0.075 m/s here). c = 4 m33 k_psi^2 (damping 0.76) turns it in at
-  // 0.27 rad/s at most, keeping 0.089 m/s, with half the total variation and less IEA(y_e).
+  // 0.27 rad/s at most, keeping 0.089 m/s, with half the total variation and less IEA(y_e) (it
+  // does not swing out first).
   const std::string yaml =
       "duration: 600\npath: {type: straight}\n"
       "vessel: {preset: cybership2-diagonal, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1}}\n"
@@ -75,10 +105,9 @@ TEST(HeadingCrossWeight, DampedWeightCalmsTheSmallHullsStart) {
   const double c_damped = 4.0 * m33 * k_psi * k_psi;
   ASSERT_LT(c_damped, 0.2);
   const auto run = [&](double c) {
-    return run_scenario(
-        load_scenario_text(yaml + ", aftc: {heading_cross_weight: " + std::to_string(c) + "}}\n",
-                           "cs2-diagonal-start"),
-        "aftc");
+    Scenario sc = probe;
+    sc.controller.aftc.heading_cross_weight = c;
+    return run_scenario(sc, "aftc");
   };
   const RunArtifacts paper = run(1.0), damped = run(c_damped);
   ASSERT_EQ(paper.result.status, RunStatus::ok);
@@ -89,7 +118,7 @@ TEST(HeadingCrossWeight, DampedWeightCalmsTheSmallHullsStart) {
   EXPECT_GT(extremes(*damped.recorder, "u").min, 0.8 * 0.1);
   EXPECT_LT(damped.result.metrics.tv_tau_u, 0.6 * paper.result.metrics.tv_tau_u);
   EXPECT_LT(damped.result.metrics.tv_tau_r, 0.6 * paper.result.metrics.tv_tau_r);
-  // Both reach the line; the damped one no later.
+  // Both reach the line; the damped one with less error on the way.
   EXPECT_LT(paper.result.metrics.rms_ye_tail, 0.01);
   EXPECT_LT(damped.result.metrics.rms_ye_tail, 0.01);
   EXPECT_LT(damped.result.metrics.iea_ye, paper.result.metrics.iea_ye);

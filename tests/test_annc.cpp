@@ -231,24 +231,32 @@ TEST(AnncController, NetworkPassEqualsTheAdaptiveLawsTermByTerm) {
   EXPECT_GT(norm(c.state().W_u), 1.0);  // the weights did move: the comparison is not of zeros
 }
 
-// A finite measurement whose weight step could overflow (|z_u| = 1e300, h gamma_u |z_u| = 3e300
-// beyond the bound 1e300 of network_pass) is refused: fault, safe command, no weight touched.
+// The weight step's finiteness is judged by a bound (network_pass): a step that does overflow is
+// refused (gamma_u = 1e308 at u = -1, a node's centre: gamma S z_u = -2e308), and so,
+// conservatively, is one past the bound that would still be finite (u = 1e300: every S is 0
+// there and the step only leaks, but h gamma_u |z_u| = 3e300 > 1e300). Both: fault, the safe
+// command, no weight touched; the next good period runs.
 TEST(AnncController, WeightStepPastTheFiniteBoundIsRefused) {
-  ControllerContext ctx = straight_context();
-  AnncController c(ctx, AnncParams{});
-  const Measurement good = on_path(0.0, 5.0, 0.5);
-  c.reset(good);
-  for (int k = 0; k < 10; ++k) c.update(on_path(0.01 * k, 5.0, 0.5));
-  const AnncController::State before = c.state();
-  Measurement bad = good;
-  bad.u = 1e300;
-  const Wrench w = c.update(bad);
-  EXPECT_TRUE(c.fault());
-  EXPECT_EQ(w.tau_u, 0.0);
-  EXPECT_EQ(c.state().W_u, before.W_u);
-  EXPECT_EQ(c.state().W_r, before.W_r);
-  c.update(good);
-  EXPECT_FALSE(c.fault());
+  for (const bool overflowing : {true, false}) {
+    ControllerContext ctx = straight_context();
+    AnncParams p;
+    if (overflowing) p.gamma_u = 1e308;
+    AnncController c(ctx, p);
+    const Measurement good = on_path(0.0, 5.0, ctx.u_d);  // z_u = 0: the weights only leak
+    c.reset(good);
+    for (int k = 0; k < 10; ++k) c.update(on_path(0.01 * k, 5.0, ctx.u_d));
+    ASSERT_FALSE(c.fault());
+    const AnncController::State before = c.state();
+    Measurement bad = good;
+    bad.u = overflowing ? -1.0 : 1e300;
+    const Wrench w = c.update(bad);
+    EXPECT_TRUE(c.fault()) << overflowing;
+    EXPECT_EQ(w.tau_u, 0.0);
+    EXPECT_EQ(c.state().W_u, before.W_u);
+    EXPECT_EQ(c.state().W_r, before.W_r);
+    c.update(good);
+    EXPECT_FALSE(c.fault());
+  }
 }
 
 TEST(AnncController, NanMeasurementGivesSafeCommandAndFault) {

@@ -20,7 +20,7 @@ struct RangeChecker {
 }  // namespace
 
 AnncController::NetworkPass AnncController::network_pass(const State& x, double z_u, double z2,
-                                                         double h, State& next) const {
+                                                         double h, State& next) {
   const AnncParams& p = params_;
   NetworkPass out;
   for (std::size_t i = 0; i < AnncRbfBasis::kNodes; ++i) {  // the sums, in node order
@@ -36,13 +36,20 @@ AnncController::NetworkPass AnncController::network_pass(const State& x, double 
     next.W_r[i] = x.W_r[i] + h * (p.gamma_r * s_[i] * z2 - p.sigma_r * x.W_r[i]);   // (A13)
   }
   // Every stepped weight is finite when this bound is: the weights held are (a step is kept only
-  // then), 0 <= S <= 1 and 0 <= h sigma <= 1 (checked at construction), so
-  // |W + h (gamma S z - sigma W)| <= |W| (1 - h sigma) + h gamma |z| <= norm(W) + h gamma |z|.
-  // Conservative: it refuses a step that a test per weight would keep only where the weights or
-  // h gamma |z| pass 1e300 or the norm overflows (weights beyond 1e154), far outside any envelope.
+  // then), 0 <= S <= 1 (exp(-x^2) products of evaluate(); a NaN S makes nn and so the command
+  // NaN, which the guard in update() catches), gamma, sigma >= 0 and h sigma <= 1 (validated), so
+  // |W + h (gamma S z - sigma W)| <= |W| (1 - h sigma) + h gamma |z| <= norm(W) + h gamma |z|;
+  // gamma |z| and sigma norm(W) bounded too, since both are formed before the factor h.
+  // Conservative: it also refuses steps that a test per weight would keep, but only where these
+  // pass 1e300 or the norm overflows (weights beyond 1e154), far outside any envelope
+  // (docs/reliability.md).
   constexpr double kFinite = 1e300;  // far below the overflow at 1.8e308, rounding included
-  out.weights_finite = std::sqrt(out.norm2_u) + h * p.gamma_u * std::abs(z_u) < kFinite &&
-                       std::sqrt(out.norm2_r) + h * p.gamma_r * std::abs(z2) < kFinite;
+  const auto bounded = [&](double norm2, double gamma, double z, double sigma) {
+    const double norm_w = std::sqrt(norm2), drive = gamma * std::abs(z);
+    return norm_w + h * drive < kFinite && drive < kFinite && sigma * norm_w < kFinite;
+  };
+  out.weights_finite = bounded(out.norm2_u, p.gamma_u, z_u, p.sigma_u) &&
+                       bounded(out.norm2_r, p.gamma_r, z2, p.sigma_r);
   return out;
 }
 
@@ -193,7 +200,8 @@ Wrench AnncController::update(const Measurement& m) {
   // Delta_tau = sat(tau_c) - tau_c, eq. (6) and errata, with the controller's own limits.
   const Wrench applied = ctx_.achievable(cmd);
 
-  // ---- Advance every state by one forward-Euler step (into copies, committed below) ----------
+  // ---- Advance every state by one forward-Euler step (into the other buffer and copies of the
+  // filters, committed below) ----------------------------------------------------------------
   next.theta = x.theta + h * theta_dot;  // eq. (19)
   next.beta_hat = x.beta_hat;
   if (p.adaptive_sideslip) {

@@ -148,11 +148,11 @@ class AnncController final : public Controller {
     AnncRbfBasis::Vector W_u{};  // surge network weights (N), (A12)
     AnncRbfBasis::Vector W_r{};  // yaw network weights (N m), (A13)
   };
-  const State& state() const { return states_[current_]; }
-  double psi_dc() const { return psi_filter_.state(); }  // filtered psi_d (rad, wrapped), (A5)
-  double alpha_f() const { return r_filter_.state(); }   // r_d (rad/s), (A7)
-  double zeta_u() const { return aux_u_.value(); }       // surge auxiliary state (N s), (A16)
-  double zeta_r() const { return aux_r_.value(); }       // yaw auxiliary state (N m s), (A17)
+  const State& state() const { return states_[current_]; }  // valid until the next update()
+  double psi_dc() const { return psi_filter_.state(); }     // filtered psi_d (rad, wrapped), (A5)
+  double alpha_f() const { return r_filter_.state(); }      // r_d (rad/s), (A7)
+  double zeta_u() const { return aux_u_.value(); }          // surge auxiliary state (N s), (A16)
+  double zeta_r() const { return aux_r_.value(); }          // yaw auxiliary state (N m s), (A17)
   const AnncParams& params() const { return params_; }
   const AnncRbfBasis& basis() const { return basis_; }
 
@@ -173,8 +173,9 @@ class AnncController final : public Controller {
  private:
   AnncParams params_;
   AnncRbfBasis basis_;
-  // The state and the next period's, written in place of a copy (2 x 125 weights per network)
-  // and made current only when the whole step is finite.
+  // The state and the next period's, written in place of a copy (125 weights per network) and
+  // made current only when the whole step is finite. update() writes every field of the next
+  // buffer each period: a field added to State must be written there too.
   State states_[2];
   int current_ = 0;
   FirstOrderDerivativeFilter psi_filter_;  // (A5), input psi_d unwrapped next to its state
@@ -186,7 +187,8 @@ class AnncController final : public Controller {
     double u = 0.0, r = 0.0, norm2_u = 0.0, norm2_r = 0.0;
     bool weights_finite = true;  // every stepped weight finite
   };
-  NetworkPass network_pass(const State& x, double z_u, double z2, double h, State& next) const;
+  // Writes the stepped weights into next (the other state buffer).
+  NetworkPass network_pass(const State& x, double z_u, double z2, double h, State& next);
   static NetworkPass frozen_network(const State& x, State& next);
   SpeedProfile speed_;  // u_d along the path (constant off waypoint paths)
 };

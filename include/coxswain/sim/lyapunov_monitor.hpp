@@ -1,9 +1,10 @@
 #pragma once
 // The Lyapunov function of the paper's stability analysis, evaluated along a simulated run:
 //   V = V_g + V_p + V_ra + V_ua                                                  eq. (88)
-//   V_g  = x_e^2/2 + y_e^2/2 + beta_tilde^2 / (2 k_beta)                         eq. (15)
+//   V_g  = c (x_e^2/2 + y_e^2/2 + beta_tilde^2 / (2 k_beta))                     eq. (15)
 //   V_p  = p_tilde^T p_tilde / 2,  p_tilde = p_hat - M nu                        eq. (30)
-//   V_ra = psi_tilde^2/2 + m33 (r_tilde^2 + Theta_r_tilde^2 + zeta_r^2) / 2      eq. (68)
+//   V_ra = c psi_tilde^2/2 + m33 (r_tilde^2 + Theta_r_tilde^2 + zeta_r^2) / 2    eq. (68)
+//   with c = heading_cross_weight, the paper's 1 (docs/equations.md, "Heading cross weight")
 //   V_ua = m11 (u_tilde^2 + Theta_u_tilde^2 + zeta_u^2) / 2                      eq. (78)
 // It needs the truth the controller never sees, so it lives in sim/: beta = atan2(v, u) of the
 // true state, nu of the true state, and Theta_r, Theta_u of eqs. (46), (62) from the TRUE
