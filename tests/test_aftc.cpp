@@ -353,6 +353,7 @@ TEST(AftcParams, KeysAreThePaperNames) {
                                              "sideslip_compensation",
                                              "sideslip_filter_time",
                                              "sideslip_preview_time",
+                                             "side_force_filter_time",
                                              "cross_term_length",
                                              "r_d_max",
                                              "nn_gain_max_r",

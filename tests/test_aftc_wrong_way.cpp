@@ -187,6 +187,7 @@ TEST(WrongWayCourse, RobustRulesSlowTheGuidanceBelowTheZero) {
   const AftcParams p = resolve_aftc_params(AftcParams{}, ctx);
   EXPECT_EQ(p.sideslip_compensation, "on");
   EXPECT_EQ(p.sideslip_preview_time, 0.0);
+  EXPECT_EQ(p.side_force_filter_time, 0.0);
   EXPECT_DOUBLE_EQ(p.sideslip_filter_time, 0.1 * p.Delta / 0.2);
   EXPECT_DOUBLE_EQ(p.r_d_max, std::min({0.8 * 1.5 / d.params.d33, 2.0 * 0.2 / d.length,
                                         std::tan(0.5) * d.params.d22 / d.params.m11}));
@@ -280,6 +281,80 @@ TEST(WrongWayCourse, SideForceEstimateIsTheExternalSwayForce) {
   ASSERT_EQ(c.params().sideslip_compensation, "model");
   const RunResult r = simulate(s.loop, s.truth, s.initial, c, nullptr);
   ASSERT_EQ(r.status, RunStatus::ok);
-  EXPECT_NEAR(c.last_step().side_force, 0.03, 1e-3);
+  EXPECT_NEAR(c.last_step().side_force_estimate, 0.03, 1e-3);
+  // The side-force filter passes a constant force unchanged: its lead term has settled to 0.
+  EXPECT_GT(c.params().side_force_filter_time, 0.0);
+  EXPECT_NEAR(c.last_step().side_force, c.last_step().side_force_estimate, 1e-4);
   EXPECT_LT(r.metrics.max_abs_ye_tail, 0.01);
+}
+
+TEST(WrongWayCourse, SideForceFilterRuleIsTheHeadingLoopsNaturalFrequency) {
+  // tau = 2.5 / omega_h, omega_h^2 = (c + k_r k_psi) / m33 from psi_tilde's closed loop: about
+  // 0.6 rad/s on the full CyberShip II at every battery speed (the cross term c = 1 dominates
+  // k_r k_psi = 0.004-0.1), so about 4 s; the paper profile has none.
+  const VesselPreset& cs = preset("cybership2");
+  for (const double u_d : {0.15, 0.3, 0.45}) {
+    const ControllerContext ctx = context_of(cs, u_d);
+    const AftcParams p = resolve_aftc_params(AftcParams{}, ctx);
+    const double omega_h = std::sqrt((p.heading_cross_weight + p.k_r * p.k_psi) / ctx.nominal.m33);
+    EXPECT_DOUBLE_EQ(p.side_force_filter_time, 2.5 / omega_h) << u_d;
+    EXPECT_GT(p.side_force_filter_time, 3.8) << u_d;
+    EXPECT_LT(p.side_force_filter_time, 4.2) << u_d;
+    EXPECT_EQ(resolve_aftc_params(AftcParams::paper(), ctx).side_force_filter_time, 0.0);
+  }
+}
+
+namespace {
+
+/// The full CyberShip II on its line at u_d under a sway force of 0.01 N at omega (the paper's
+/// strong one on this hull's scale, eq. 95), from rest on the path, with `keys` in the AFTC
+/// section and the plant's deviation `dev` on every axis.
+RunArtifacts sway_force_run(double u_d, double omega, const std::string& keys, double dev = 0.1) {
+  const std::string d = std::to_string(dev), u = std::to_string(u_d);
+  return run_scenario(
+      load_scenario_text("duration: 1500\npath: {type: straight}\n"
+                         "vessel: {preset: cybership2, deviation: {k_u: " +
+                             d + ", k_v: " + d + ", k_r: " + d +
+                             "}}\n"
+                             "environment: {disturbance: {v: {terms: [{amplitude: 0.01, omega: " +
+                             std::to_string(omega) +
+                             "}]}}}\n"
+                             "initial_state: {x: 0, y: 0, psi_deg: 0, u: " +
+                             u +
+                             "}\n"
+                             "controller: {type: aftc, u_d: " +
+                             u + ", aftc: {" + keys +
+                             "}}\noutput: {record_every: 100, lyapunov: false}\n",
+                         "cs2-sway-force"),
+      "aftc");
+}
+
+}  // namespace
+
+TEST(WrongWayCourse, SideForceFilterFollowsASwayForceTheSideslipFilterLags) {
+  // At 0.3 m/s (z = 0.055 rad/s) a sway force at 0.01 and 0.05 rad/s: with the side force
+  // through 1 / (tau s + 1)^2 alone the tail's RMS(y_e) falls by a fifth or more against the side
+  // force inside T_beta's low pass (16 s here), with inputs that vary no more.
+  for (const double omega : {0.01, 0.05}) {
+    const RunArtifacts filtered = sway_force_run(0.3, omega, "");
+    const RunArtifacts lagged = sway_force_run(0.3, omega, "side_force_filter_time: 0");
+    ASSERT_EQ(filtered.result.status, RunStatus::ok);
+    ASSERT_EQ(lagged.result.status, RunStatus::ok);
+    EXPECT_LT(filtered.result.metrics.rms_ye_tail, 0.9 * lagged.result.metrics.rms_ye_tail)
+        << omega;
+    EXPECT_LT(filtered.result.metrics.rms_ye_tail, 0.1) << omega;
+    EXPECT_LT(filtered.result.metrics.tv_tau_r, 1.1 * lagged.result.metrics.tv_tau_r) << omega;
+  }
+}
+
+TEST(WrongWayCourse, AFasterSideForceFilterCyclesThroughTheModelsDeviation) {
+  // Why the rule stops at 2.5 / omega_h: with tau = 1.5 s the side force, which holds the
+  // plant's deviation from the nominal model in the heading loop's own motion, closes a limit
+  // cycle at about omega_h (TV(tau_r) over ten times the rule's); without the deviation the same
+  // filter does not cycle.
+  const RunArtifacts rule = sway_force_run(0.3, 0.05, "");
+  const RunArtifacts fast = sway_force_run(0.3, 0.05, "side_force_filter_time: 1.5");
+  const RunArtifacts exact = sway_force_run(0.3, 0.05, "side_force_filter_time: 1.5", 0.0);
+  EXPECT_GT(fast.result.metrics.tv_tau_r, 10.0 * rule.result.metrics.tv_tau_r);
+  EXPECT_LT(exact.result.metrics.tv_tau_r, 2.0 * rule.result.metrics.tv_tau_r);
 }

@@ -26,7 +26,8 @@ bool finite(const AftcState& s) {
          finite(s.td3.v3) && finite(s.td2.v4) && finite(s.td2.v5) && finite(s.psi_filter.x1) &&
          finite(s.psi_filter.x2) && finite(s.vartheta_filter) && finite(s.fcdo.p_u) &&
          finite(s.fcdo.p_v) && finite(s.fcdo.p_r) && finite(s.Theta_r_hat) &&
-         finite(s.Theta_u_hat) && finite(s.zeta_r) && finite(s.zeta_u);
+         finite(s.Theta_u_hat) && finite(s.zeta_r) && finite(s.zeta_u) &&
+         finite(s.side_force_filter.y1) && finite(s.side_force_filter.y2);
 }
 
 IalosParams ialos_params(const AftcParams& p, const ControllerContext& ctx) {
@@ -69,6 +70,8 @@ AftcController::AftcController(ControllerContext ctx, AftcParams params)
       psi_filter_(params_.filter_time_constant),
       vartheta_filter_(params_.filter_time_constant),
       fcdo_(ctx_.nominal, params_.fcdo),
+      side_force_filter_(params_.side_force_filter_time > 0.0 ? params_.side_force_filter_time
+                                                              : 1.0),
       theta_r_(SingleParameterParams{params_.c_r, params_.sigma_r, params_.Theta_r_max,
                                      params_.nn_gain_max_r,
                                      switch_on(params_.conditional_adaptation)}),
@@ -106,6 +109,7 @@ AftcController::AftcController(ControllerContext ctx, AftcParams params)
   if (!(h * params_.sigma_u <= 1.0)) throw std::invalid_argument("sigma_u must be <= 1 / h");
   beta_guard_ = switch_on(params_.beta_windup_guard);
   model_sideslip_ = params_.sideslip_compensation == "model" && params_.use_fcdo;
+  side_force_filtered_ = model_sideslip_ && params_.side_force_filter_time > 0.0;
   los_ = params_.guidance_law == "los";
   if (!los_ && params_.guidance_law != "ialos")
     throw std::invalid_argument("guidance_law must be ialos or los");
@@ -128,6 +132,7 @@ AftcState AftcController::collect() const {
   s.Theta_u_hat = theta_u_.value();
   s.zeta_r = zeta_r_.value();
   s.zeta_u = zeta_u_.value();
+  s.side_force_filter = side_force_filter_.state();
   return s;
 }
 
@@ -142,11 +147,20 @@ void AftcController::restore(const AftcState& s) {
   theta_u_.set_state(s.Theta_u_hat);
   zeta_r_.set_state(s.zeta_r);
   zeta_u_.set_state(s.zeta_u);
+  side_force_filter_.set_state(s.side_force_filter);
 }
 
 void AftcController::front_end(const Measurement& m, AftcStep& st, bool observe_side_force) const {
   st.fcdo = params_.use_fcdo ? fcdo_.estimate(m.u, m.v, m.r) : FcdoEstimate{};  // eq. (29)
-  st.side_force = observe_side_force ? external_side_force(m, st.fcdo) : 0.0;
+  st.side_force_estimate = observe_side_force ? external_side_force(m, st.fcdo) : 0.0;
+  st.side_force = st.side_force_estimate;
+  // Robust, side-force filter: y1 + T_beta y1' of 1 / (tau s + 1)^2, whose T_beta y1' cancels the
+  // sideslip filter 1 / (T_beta s + 1) that the compensation goes through next (ialos.cpp), to
+  // first order in the side force: it reaches psi_d through 1 / (tau s + 1)^2 alone. Before the
+  // filter's first step (the first update) the estimate itself, as if at rest on it.
+  if (side_force_filtered_ && observe_side_force && side_force_filter_.state().started)
+    st.side_force =
+        side_force_filter_.value() + params_.sideslip_filter_time * side_force_filter_.rate();
   const IalosOutput& g = st.guidance = ialos_.evaluate(m, st.side_force);
 
   // eq. (34) with the raw psi_d; the TD supplies only its derivatives (docs/equations.md).
@@ -207,6 +221,7 @@ void AftcController::reset(const Measurement& m) {
   theta_u_.reset(params_.use_nn ? params_.Theta_u_hat0 : 0.0);
   zeta_r_.reset(0.0);
   zeta_u_.reset(0.0);
+  side_force_filter_.set_state({});  // started by the first update's estimate
   settled_time_ = 0.0;
   state_ = collect();
   last_ = AftcStep{};
@@ -298,6 +313,7 @@ Wrench AftcController::update(const Measurement& m) {
   }
   if (p.use_fcdo)
     fcdo_.advance(m.u, m.v, m.r, applied, h, st.fcdo);  // eq. (28), applied tau (errata)
+  if (side_force_filtered_) side_force_filter_.advance(st.side_force_estimate, h);
   const bool sat_r = st.delta_tau.tau_r != 0.0, sat_u = st.delta_tau.tau_u != 0.0;
   if (p.use_nn) {
     theta_r_.advance(st.phi_r, st.r_tilde, h, sat_r);  // eq. (51)

@@ -61,9 +61,10 @@ void paper_values(AftcParams& p) {  // Sec. 6.1.1 and docs/equations.md's choice
   rule(p.fcdo.d_bar[1], 5.0);
   rule(p.fcdo.d_bar[2], 7.0);
   rule(p.fcdo.boundary_layer, 0.0);
-  for (double* x : {&p.beta_hat_max, &p.beta_settle_time, &p.sideslip_filter_time,
-                    &p.sideslip_preview_time, &p.cross_term_length, &p.r_d_max, &p.Theta_r_max,
-                    &p.Theta_u_max, &p.nn_gain_max_r, &p.nn_gain_max_u, &p.turn_slowdown})
+  for (double* x :
+       {&p.beta_hat_max, &p.beta_settle_time, &p.sideslip_filter_time, &p.sideslip_preview_time,
+        &p.side_force_filter_time, &p.cross_term_length, &p.r_d_max, &p.Theta_r_max, &p.Theta_u_max,
+        &p.nn_gain_max_r, &p.nn_gain_max_u, &p.turn_slowdown})
     rule(*x, 0.0);
 }
 
@@ -118,6 +119,14 @@ void robust_values(AftcParams& p, const ControllerContext& ctx) {
   rule(p.k_psi, 3.0 * u_d / Delta);
   rule(p.k_r, 3.0 * p.k_psi * M.m33);
   rule(p.k_u, p.k_psi * M.m11);
+  // The FCDO's side force through its own critically damped low pass, with T_beta's lag on it
+  // taken back (docs/equations.md, "Side-force filter"): as fast as the heading loop allows. With
+  // the observer cancelling the dynamics, psi_tilde obeys m33 s^2 + (k_r + m33 k_psi) s +
+  // (c + k_r k_psi) = 0 (eqs. 37-38, 54): natural frequency omega_h; tau = 2.5 / omega_h passes
+  // 14 % at omega_h (the side force carries the heading loop's motion through the model's
+  // deviation; faster, it closes a limit cycle there: 2.5 chosen from the battery, docs/field.md).
+  const double omega_h = std::sqrt((p.heading_cross_weight + p.k_r * p.k_psi) / M.m33);  // rad/s
+  rule(p.side_force_filter_time, model ? 2.5 / omega_h : 0.0);
   // r_d within what the vessel can turn at: the steady yaw rate of 80 % of the yaw moment, the
   // rate of a turn of radius L / 2 at u_d, and the rate whose steady sideslip is 0.5 rad (m11 r /
   // d22 from the sway balance m11 u r + d22 v = 0 of eq. 4; the general model's own steady turn).

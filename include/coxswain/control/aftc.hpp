@@ -33,6 +33,7 @@
 #include "coxswain/control/controller.hpp"
 #include "coxswain/control/single_parameter_nn.hpp"
 #include "coxswain/core/params.hpp"
+#include "coxswain/filter/second_order_low_pass.hpp"
 #include "coxswain/filter/tracking_differentiator.hpp"
 #include "coxswain/guidance/ialos.hpp"
 #include "coxswain/observer/fcdo.hpp"
@@ -93,6 +94,7 @@ struct AftcParams {
   std::string sideslip_compensation = "auto";   // psi_d corrected by the sideslip (on, model)
   double sideslip_filter_time = kAuto;          // its low-pass time constant (s)
   double sideslip_preview_time = kAuto;         // model: curvature read U times this ahead (s)
+  double side_force_filter_time = kAuto;        // model: the side force's own low pass (s)
   double cross_term_length = kAuto;             // Lambda of the scaled cross term (m)
   double r_d_max = kAuto;                       // bound of the virtual yaw rate r_d (rad/s)
   double Theta_r_max = kAuto;                   // projection bound of Theta_r_hat
@@ -195,6 +197,12 @@ void visit_params(V& v, AftcParams& p) {
   v.number("sideslip_preview_time", p.sideslip_preview_time, nonneg_a, "s",
            "robust, with sideslip_compensation model: the path's curvature read U times this "
            "ahead; auto = 1.5 sideslip_filter_time with model, else 0");
+  v.number("side_force_filter_time", p.side_force_filter_time, nonneg_a, "s",
+           "robust, with sideslip_compensation model: the FCDO's side force reaches the "
+           "compensation through a critically damped second-order low pass of this time constant "
+           "instead of the sideslip filter's lag; auto = 2.5 / omega_h with model, omega_h = "
+           "sqrt((heading_cross_weight + k_r k_psi) / m33) the heading loop's natural frequency, "
+           "else 0; 0 = the side force straight into the sideslip filter");
   v.number(
       "cross_term_length", p.cross_term_length, nonneg_a, "m",
       "robust: vartheta of eq. (38) divided by Lambda^2 + y_e^2 (V1 = ln(1 + y_e^2/Lambda^2)/2); "
@@ -262,6 +270,8 @@ struct AftcState {
   double Theta_u_hat = 0.0;        // eq. (64)
   double zeta_r = 0.0;             // eq. (52) (N m s)
   double zeta_u = 0.0;             // eq. (65) (N s)
+  // Robust, model sideslip: the side force's filter (docs/equations.md, "Side-force filter").
+  SecondOrderLowPassState side_force_filter;
 };
 
 /// One update's intermediate quantities, all from the states at its start (so they match the
@@ -284,9 +294,11 @@ struct AftcStep {
   double u_tilde = 0.0;      // eq. (55)
   double phi_r = 0.0;        // eq. (45)
   double phi_u = 0.0;        // eq. (61)
-  double side_force = 0.0;   // robust, model sideslip: the external sway force estimate (N)
-  Wrench command;            // eqs. (54), (67)
-  Wrench delta_tau;          // sat(command) - command with ctx.limits, eq. (6)
+  double side_force = 0.0;   // robust, model sideslip: the side force the compensation takes
+  // The external sway force estimate (N) itself, before the side-force filter.
+  double side_force_estimate = 0.0;
+  Wrench command;    // eqs. (54), (67)
+  Wrench delta_tau;  // sat(command) - command with ctx.limits, eq. (6)
 };
 
 class AftcController final : public Controller {
@@ -355,6 +367,8 @@ class AftcController final : public Controller {
   CascadedDerivativeFilter psi_filter_;
   FirstOrderDerivativeFilter vartheta_filter_;
   Fcdo fcdo_;
+  SecondOrderLowPass side_force_filter_;  // robust, model sideslip (a placeholder time when off)
+  bool side_force_filtered_ = false;      // side_force_filter_time > 0 with the model sideslip
   SingleParameterEstimator theta_r_, theta_u_;
   FiniteTimeAuxiliary zeta_r_, zeta_u_;
   AftcState state_;
