@@ -333,8 +333,9 @@ RunArtifacts sway_force_run(double u_d, double omega, const std::string& keys, d
 
 TEST(WrongWayCourse, SideForceFilterFollowsASwayForceTheSideslipFilterLags) {
   // At 0.3 m/s (z = 0.055 rad/s) a sway force at 0.01 and 0.05 rad/s: with the side force
-  // through 1 / (tau s + 1)^2 alone the tail's RMS(y_e) falls by a fifth or more against the side
-  // force inside T_beta's low pass (16 s here), with inputs that vary no more.
+  // through 1 / (tau s + 1)^2 alone the tail's RMS(y_e) falls by more than a tenth against the
+  // side force inside T_beta's low pass (16 s here; measured: a quarter at 0.01 rad/s, 14 % at
+  // 0.05), with inputs that vary no more.
   for (const double omega : {0.01, 0.05}) {
     const RunArtifacts filtered = sway_force_run(0.3, omega, "");
     const RunArtifacts lagged = sway_force_run(0.3, omega, "side_force_filter_time: 0");
@@ -355,6 +356,28 @@ TEST(WrongWayCourse, AFasterSideForceFilterCyclesThroughTheModelsDeviation) {
   const RunArtifacts rule = sway_force_run(0.3, 0.05, "");
   const RunArtifacts fast = sway_force_run(0.3, 0.05, "side_force_filter_time: 1.5");
   const RunArtifacts exact = sway_force_run(0.3, 0.05, "side_force_filter_time: 1.5", 0.0);
+  for (const RunArtifacts* r : {&rule, &fast, &exact}) ASSERT_EQ(r->result.status, RunStatus::ok);
   EXPECT_GT(fast.result.metrics.tv_tau_r, 10.0 * rule.result.metrics.tv_tau_r);
   EXPECT_LT(exact.result.metrics.tv_tau_r, 2.0 * rule.result.metrics.tv_tau_r);
+}
+
+TEST(WrongWayCourse, SideForceTakenIsTheFiltersValuePlusTheSideslipFiltersLead) {
+  // Under a sway force that changes, the side force the compensation takes in an update is
+  // y1 + T_beta (y2 - y1) / tau of the filter's states at the update's start, with T_beta the
+  // sideslip filter's own time constant, and it differs from the estimate itself.
+  const Scenario s = load_scenario_text(
+      "duration: 300\npath: {type: straight}\nvessel: {preset: cybership2}\n"
+      "environment: {disturbance: {v: {terms: [{amplitude: 0.01, omega: 0.05}]}}}\n"
+      "initial_state: {x: 0, y: 0, psi_deg: 0, u: 0.3}\ncontroller: {type: aftc, u_d: 0.3}\n",
+      "cs2-side-force-lead");
+  AftcController c(controller_context(s), s.controller.aftc);
+  ASSERT_GT(c.params().side_force_filter_time, 0.0);
+  const RunResult r = simulate(s.loop, s.truth, s.initial, c, nullptr);
+  ASSERT_EQ(r.status, RunStatus::ok);
+  const AftcStep& st = c.last_step();
+  const SecondOrderLowPassState& f = st.state.side_force_filter;
+  ASSERT_TRUE(f.started);
+  const double tau = c.params().side_force_filter_time, T = c.params().sideslip_filter_time;
+  EXPECT_NEAR(st.side_force, f.y1 + T * (f.y2 - f.y1) / tau, 1e-15);
+  EXPECT_GT(std::abs(st.side_force - st.side_force_estimate), 1e-4);  // the lead is at work
 }

@@ -42,32 +42,28 @@ TEST(SecondOrderLowPass, StartsAtRestOnItsFirstInputAndHoldsAConstant) {
 }
 
 TEST(SecondOrderLowPass, LeadTakesBackAFirstOrderLagBehindIt) {
-  // A ramp through y1 + T y1' and then a first-order low pass of T (exact for a held input, as
-  // the sideslip filter) lags by the second-order filter's 2 tau alone, not 2 tau + T; the held
-  // samples add about half a period. Without the lead the lag is 2 tau + T.
+  // A ramp through y1 + T y1' and then a first-order low pass of T (exact for a held input, and
+  // read before it steps, as the sideslip filter of ialos.cpp) lags by the second-order filter's
+  // 2 tau alone, not 2 tau + T; each filter's output read before its step adds one period.
+  // Without the lead the lag is 2 tau + T (+ h).
   const double tau = 4.0, T = 40.0, h = 0.01;
   const double a = 1.0 - std::exp(-h / T);
   SecondOrderLowPass led(tau), plain(tau);
-  double w_led = 0.0, w_plain = 0.0;
-  bool started = false;
+  double w_led = 0.0, w_plain = 0.0, out_led = 0.0, out_plain = 0.0;
   double t = 0.0;
   for (int n = 0; n <= 100000; ++n) {  // 1000 s: 25 T, every transient gone
     t = n * h;
     const double u_led = led.state().started ? led.value() + T * led.rate() : t;
     const double u_plain = plain.state().started ? plain.value() : t;
-    if (!started) {
-      w_led = u_led;
-      w_plain = u_plain;
-      started = true;
-    } else {
-      w_led += a * (u_led - w_led);
-      w_plain += a * (u_plain - w_plain);
-    }
+    out_led = n == 0 ? u_led : w_led;  // the first-order filter's output, read before its step
+    out_plain = n == 0 ? u_plain : w_plain;
+    w_led = n == 0 ? u_led : w_led + a * (u_led - w_led);
+    w_plain = n == 0 ? u_plain : w_plain + a * (u_plain - w_plain);
     led.advance(t, h);
     plain.advance(t, h);
   }
-  EXPECT_NEAR(t - w_led, 2.0 * tau, 2.0 * h);
-  EXPECT_NEAR(t - w_plain, 2.0 * tau + T, 2.0 * h);
+  EXPECT_NEAR(t - out_led, 2.0 * tau + h, 0.1 * h);
+  EXPECT_NEAR(t - out_plain, 2.0 * tau + T + h, 0.1 * h);
 }
 
 TEST(SecondOrderLowPass, RefusesATimeConstantThatIsNotAFinitePositiveNumber) {
