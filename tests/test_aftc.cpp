@@ -361,7 +361,8 @@ TEST(AftcParams, KeysAreThePaperNames) {
                                              "conditional_adaptation",
                                              "turn_slowdown",
                                              "fcdo_power_layer",
-                                             "heading_cross_weight"};
+                                             "heading_cross_weight",
+                                             "actuator_lag"};
   EXPECT_EQ(std::set<std::string>(v.keys.begin(), v.keys.end()),
             std::set<std::string>(expected.begin(), expected.end()));
   EXPECT_EQ(v.keys.size(), expected.size());  // no key twice

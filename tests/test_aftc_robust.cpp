@@ -218,7 +218,8 @@ TEST(AftcRobustGuidance, SideslipFilterEndsTheOttersYawLimitCycle) {
   // rate within about a second (m22 / d22 = 1 s), and the raw measured sideslip closes a loop
   // psi -> v -> psi_d -> r_d through the differentiator that the propellers' lag turns into a
   // yaw limit cycle of about 1.25 s with both propellers swinging over their range. Low-passed
-  // over 0.1 Delta / u_d the compensation keeps the steady sideslip and the cycle is gone.
+  // over 0.1 Delta / u_d the compensation keeps the steady sideslip and the cycle is gone. (With
+  // the observer unaware of the propellers' lag, as when the filter was found: actuator_lag 0.)
   const auto run = [](const std::string& keys) {
     return run_scenario(
         load_scenario_text("duration: 200\npath: {type: straight}\nvessel: {preset: otter}\n"
@@ -228,7 +229,8 @@ TEST(AftcRobustGuidance, SideslipFilterEndsTheOttersYawLimitCycle) {
                            "otter-line"),
         "aftc");
   };
-  const RunArtifacts filtered = run(""), raw = run("sideslip_filter_time: 0");
+  const RunArtifacts filtered = run("actuator_lag: 0");
+  const RunArtifacts raw = run("sideslip_filter_time: 0, actuator_lag: 0");
   const Metrics& mf = filtered.result.metrics;
   const Metrics& mr = raw.result.metrics;
   EXPECT_EQ(filtered.result.status, RunStatus::ok);
@@ -236,6 +238,44 @@ TEST(AftcRobustGuidance, SideslipFilterEndsTheOttersYawLimitCycle) {
   EXPECT_LT(mf.saturated_fraction_tail_tau_u, 0.01);
   EXPECT_LT(mf.rms_ye_tail, 0.01);
   EXPECT_LT(mf.tv_tau_r, 0.2 * mr.tv_tau_r);
+}
+
+TEST(AftcRobustObserver, ActuatorLagIsTheThrustersOwnAndEndsTheLoopThroughIt) {
+  // The Otter's propellers lag their command by 0.1 s (n' = (n_c - n) / T_n); with eq. (28) fed
+  // the command itself the FCDO (inner gain 50 1/s) takes the shortfall for a disturbance and
+  // hands it back to the command. Fed the force produced (the command through that lag):
+  // (a) the yaw limit cycle of the raw measured sideslip above does not close, (b) a start at
+  // cruising speed on the path does not ring.
+  const auto run = [](const std::string& start, const std::string& keys) {
+    return run_scenario(
+        load_scenario_text("duration: 200\npath: {type: straight}\nvessel: {preset: otter}\n"
+                           "initial_state: {" +
+                               start + "}\ncontroller: {type: aftc, u_d: 0.75, aftc: {" + keys +
+                               "}}\noutput: {record_every: 10, lyapunov: false}\n",
+                           "otter-line"),
+        "aftc");
+  };
+  const Scenario otter = load_scenario_text(
+      "path: {type: straight}\nvessel: {preset: otter}\ncontroller: {type: aftc}\n", "otter");
+  ASSERT_TRUE(otter.truth.otter.has_value());
+  const AftcParams p = resolve_aftc_params(otter.controller.aftc, controller_context(otter));
+  EXPECT_EQ(p.actuator_lag, otter.truth.otter->params.propeller_time_constant);
+  EXPECT_EQ(p.actuator_lag, 0.1);
+  EXPECT_EQ(resolve_aftc_params(AftcParams{}, context()).actuator_lag, 0.0);  // paper-usv
+  EXPECT_EQ(resolve_aftc_params(AftcParams::paper(), controller_context(otter)).actuator_lag, 0.0);
+
+  const std::string off_line = "x: 0, y: 10, psi_deg: -45";
+  const Metrics lag = run(off_line, "sideslip_filter_time: 0").result.metrics;
+  const Metrics no_lag = run(off_line, "sideslip_filter_time: 0, actuator_lag: 0").result.metrics;
+  EXPECT_GT(no_lag.saturated_fraction_tail_tau_u, 0.1);
+  EXPECT_EQ(lag.saturated_fraction_tail_tau_u, 0.0);
+  EXPECT_LT(lag.tv_tau_r, 0.01 * no_lag.tv_tau_r);  // measured 159 against 37,254 N m
+
+  const std::string cruising = "x: 0, y: 0, psi_deg: 0, u: 0.75";
+  const Metrics start = run(cruising, "").result.metrics;
+  const Metrics start_no_lag = run(cruising, "actuator_lag: 0").result.metrics;
+  EXPECT_LT(start.tv_tau_u, 0.6 * start_no_lag.tv_tau_u);  // measured 46.8 against 87.9 N
+  EXPECT_LT(start.rms_ye_tail, 0.01);
 }
 
 TEST(AftcRobustGuidance, SettleTimeKeepsTheApproachOutOfTheCrabAngle) {

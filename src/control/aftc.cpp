@@ -27,7 +27,8 @@ bool finite(const AftcState& s) {
          finite(s.psi_filter.x2) && finite(s.vartheta_filter) && finite(s.fcdo.p_u) &&
          finite(s.fcdo.p_v) && finite(s.fcdo.p_r) && finite(s.Theta_r_hat) &&
          finite(s.Theta_u_hat) && finite(s.zeta_r) && finite(s.zeta_u) &&
-         finite(s.side_force_filter.y1) && finite(s.side_force_filter.y2);
+         finite(s.side_force_filter.y1) && finite(s.side_force_filter.y2) &&
+         finite(s.produced.tau_u) && finite(s.produced.tau_r);
 }
 
 IalosParams ialos_params(const AftcParams& p, const ControllerContext& ctx) {
@@ -110,6 +111,7 @@ AftcController::AftcController(ControllerContext ctx, AftcParams params)
   beta_guard_ = switch_on(params_.beta_windup_guard);
   model_sideslip_ = params_.sideslip_compensation == "model" && params_.use_fcdo;
   side_force_filtered_ = model_sideslip_ && params_.side_force_filter_time > 0.0;
+  if (params_.actuator_lag > 0.0) lag_factor_ = 1.0 - std::exp(-h / params_.actuator_lag);
   los_ = params_.guidance_law == "los";
   if (!los_ && params_.guidance_law != "ialos")
     throw std::invalid_argument("guidance_law must be ialos or los");
@@ -133,6 +135,8 @@ AftcState AftcController::collect() const {
   s.zeta_r = zeta_r_.value();
   s.zeta_u = zeta_u_.value();
   s.side_force_filter = side_force_filter_.state();
+  s.produced = produced_;
+  s.produced_started = produced_started_;
   return s;
 }
 
@@ -148,6 +152,8 @@ void AftcController::restore(const AftcState& s) {
   zeta_r_.set_state(s.zeta_r);
   zeta_u_.set_state(s.zeta_u);
   side_force_filter_.set_state(s.side_force_filter);
+  produced_ = s.produced;
+  produced_started_ = s.produced_started;
 }
 
 void AftcController::front_end(const Measurement& m, AftcStep& st, bool observe_side_force) const {
@@ -222,6 +228,8 @@ void AftcController::reset(const Measurement& m) {
   zeta_r_.reset(0.0);
   zeta_u_.reset(0.0);
   side_force_filter_.set_state({});  // started by the first update's estimate
+  produced_ = Wrench{};
+  produced_started_ = false;  // at rest on the first update's applied command
   settled_time_ = 0.0;
   state_ = collect();
   last_ = AftcStep{};
@@ -311,8 +319,22 @@ Wrench AftcController::update(const Measurement& m) {
     psi_filter_.advance(g.psi_d_unwrapped, h);
     vartheta_filter_.advance(st.vartheta, h);
   }
+  // Robust, actuator lag: eq. (28) with the force the actuators have produced by the period's
+  // start, the applied command through their first-order lag (exact for a held command), instead
+  // of the command itself; the observer then does not take the lag's shortfall for a disturbance
+  // and hand it back to the command (docs/equations.md, "Actuator lag").
+  Wrench tau_seen = applied;
+  if (lag_factor_ > 0.0) {
+    if (!produced_started_) {
+      produced_ = applied;
+      produced_started_ = true;
+    }
+    tau_seen = produced_;
+    produced_.tau_u += lag_factor_ * (applied.tau_u - produced_.tau_u);
+    produced_.tau_r += lag_factor_ * (applied.tau_r - produced_.tau_r);
+  }
   if (p.use_fcdo)
-    fcdo_.advance(m.u, m.v, m.r, applied, h, st.fcdo);  // eq. (28), applied tau (errata)
+    fcdo_.advance(m.u, m.v, m.r, tau_seen, h, st.fcdo);  // eq. (28), applied tau (errata)
   if (side_force_filtered_) side_force_filter_.advance(st.side_force_estimate, h);
   const bool sat_r = st.delta_tau.tau_r != 0.0, sat_u = st.delta_tau.tau_u != 0.0;
   if (p.use_nn) {

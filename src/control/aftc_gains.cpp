@@ -64,7 +64,7 @@ void paper_values(AftcParams& p) {  // Sec. 6.1.1 and docs/equations.md's choice
   for (double* x :
        {&p.beta_hat_max, &p.beta_settle_time, &p.sideslip_filter_time, &p.sideslip_preview_time,
         &p.side_force_filter_time, &p.cross_term_length, &p.r_d_max, &p.Theta_r_max, &p.Theta_u_max,
-        &p.nn_gain_max_r, &p.nn_gain_max_u, &p.turn_slowdown})
+        &p.nn_gain_max_r, &p.nn_gain_max_u, &p.turn_slowdown, &p.actuator_lag})
     rule(*x, 0.0);
 }
 
@@ -143,6 +143,9 @@ void robust_values(AftcParams& p, const ControllerContext& ctx) {
   rule(p.Theta_r_max, p.nn_gain_max_r / p.c_r);
   rule(p.Theta_u_max, p.nn_gain_max_u / p.c_u);
   rule(p.turn_slowdown, 0.5);  // half of u_d heading the wrong way (docs/equations.md)
+  // The actuators' own lag where the vessel declares one (the Otter's shaft speeds): eq. (28)
+  // then sees the force produced, not the one commanded (docs/equations.md, "Actuator lag").
+  rule(p.actuator_lag, ctx.thrusters ? ctx.thrusters->time_constant : 0.0);
 
   // Filters scale with h: the paper's values at h = 0.01 s (iota h = 0.2, D1 h = 0.1).
   rule(p.td3.iota, std::min(20.0, 0.2 / h));

@@ -498,7 +498,7 @@ double otter_kinetic_energy(const OtterModel& m, const OtterState& s) {
 }
 
 TwinThrusters otter_thrusters(const OtterModel& m) {
-  return {m.lever, m.k_pos, m.k_neg, m.n_min, m.n_max};
+  return {m.lever, m.k_pos, m.k_neg, m.n_min, m.n_max, m.params.propeller_time_constant};
 }
 
 VesselParams otter_nominal(const OtterModel& m) {

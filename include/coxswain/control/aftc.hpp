@@ -104,6 +104,7 @@ struct AftcParams {
   std::string conditional_adaptation = "auto";  // Theta_hats do not grow while saturated
   double turn_slowdown = kAuto;                 // u_d reduced by this share at psi_tilde = pi
   std::string fcdo_power_layer = "auto";        // FCDO power term linear near p_tilde = 0
+  double actuator_lag = kAuto;                  // FCDO's tau through this first-order lag (s)
 
   // Options and ablation switches.
   std::string beta_source = "estimate";  // beta in delta (eq. 24): "estimate" | "measured"
@@ -203,6 +204,10 @@ void visit_params(V& v, AftcParams& p) {
            "instead of the sideslip filter's lag; auto = 2.5 / omega_h with model, omega_h = "
            "sqrt((heading_cross_weight + k_r k_psi) / m33) the heading loop's natural frequency, "
            "else 0; 0 = the side force straight into the sideslip filter");
+  v.number("actuator_lag", p.actuator_lag, nonneg_a, "s",
+           "robust: eq. (28) takes the applied command through a first-order lag of this time "
+           "constant, the force the actuators have produced by then; auto = the thrusters' own "
+           "lag where the vessel declares one (the Otter's propellers), else 0; 0 = off");
   v.number(
       "cross_term_length", p.cross_term_length, nonneg_a, "m",
       "robust: vartheta of eq. (38) divided by Lambda^2 + y_e^2 (V1 = ln(1 + y_e^2/Lambda^2)/2); "
@@ -272,6 +277,9 @@ struct AftcState {
   double zeta_u = 0.0;             // eq. (65) (N s)
   // Robust, model sideslip: the side force's filter (docs/equations.md, "Side-force filter").
   SecondOrderLowPassState side_force_filter;
+  // Robust, actuator lag: the force the actuators have produced (N, N m), eq. (28)'s tau.
+  Wrench produced;
+  bool produced_started = false;  // false until the first update's applied command
 };
 
 /// One update's intermediate quantities, all from the states at its start (so they match the
@@ -369,6 +377,9 @@ class AftcController final : public Controller {
   Fcdo fcdo_;
   SecondOrderLowPass side_force_filter_;  // robust, model sideslip (a placeholder time when off)
   bool side_force_filtered_ = false;      // side_force_filter_time > 0 with the model sideslip
+  double lag_factor_ = 0.0;  // robust, actuator lag: 1 - exp(-h / actuator_lag), 0 when off
+  Wrench produced_;          // its state (AftcState::produced)
+  bool produced_started_ = false;
   SingleParameterEstimator theta_r_, theta_u_;
   FiniteTimeAuxiliary zeta_r_, zeta_u_;
   AftcState state_;
