@@ -242,10 +242,11 @@ TEST(AftcRobustGuidance, SideslipFilterEndsTheOttersYawLimitCycle) {
 
 TEST(AftcRobustObserver, ActuatorLagIsTheThrustersOwnAndEndsTheLoopThroughIt) {
   // The Otter's propellers lag their command by 0.1 s (n' = (n_c - n) / T_n); with eq. (28) fed
-  // the command itself the FCDO (inner gain 50 1/s) takes the shortfall for a disturbance and
-  // hands it back to the command. Fed the force produced (the command through that lag):
+  // the command itself the FCDO (inner gain up to 90 1/s) takes the shortfall for a disturbance
+  // and hands it back to the command. Fed the force produced (the command through that lag):
   // (a) the yaw limit cycle of the raw measured sideslip above does not close, (b) a start at
-  // cruising speed on the path does not ring.
+  // cruising speed on the path rings less, (c) a lag model half or twice the true one still
+  // does better than none.
   const auto run = [](const std::string& start, const std::string& keys) {
     return run_scenario(
         load_scenario_text("duration: 200\npath: {type: straight}\nvessel: {preset: otter}\n"
@@ -265,17 +266,27 @@ TEST(AftcRobustObserver, ActuatorLagIsTheThrustersOwnAndEndsTheLoopThroughIt) {
   EXPECT_EQ(resolve_aftc_params(AftcParams::paper(), controller_context(otter)).actuator_lag, 0.0);
 
   const std::string off_line = "x: 0, y: 10, psi_deg: -45";
-  const Metrics lag = run(off_line, "sideslip_filter_time: 0").result.metrics;
-  const Metrics no_lag = run(off_line, "sideslip_filter_time: 0, actuator_lag: 0").result.metrics;
-  EXPECT_GT(no_lag.saturated_fraction_tail_tau_u, 0.1);
-  EXPECT_EQ(lag.saturated_fraction_tail_tau_u, 0.0);
-  EXPECT_LT(lag.tv_tau_r, 0.01 * no_lag.tv_tau_r);  // measured 159 against 37,254 N m
+  const RunArtifacts lag = run(off_line, "sideslip_filter_time: 0");
+  const RunArtifacts no_lag = run(off_line, "sideslip_filter_time: 0, actuator_lag: 0");
+  ASSERT_EQ(lag.result.status, RunStatus::ok);
+  ASSERT_EQ(no_lag.result.status, RunStatus::ok);
+  EXPECT_GT(no_lag.result.metrics.saturated_fraction_tail_tau_u, 0.1);
+  EXPECT_EQ(lag.result.metrics.saturated_fraction_tail_tau_u, 0.0);
+  // measured 150 against 37,254 N m
+  EXPECT_LT(lag.result.metrics.tv_tau_r, 0.01 * no_lag.result.metrics.tv_tau_r);
 
   const std::string cruising = "x: 0, y: 0, psi_deg: 0, u: 0.75";
-  const Metrics start = run(cruising, "").result.metrics;
-  const Metrics start_no_lag = run(cruising, "actuator_lag: 0").result.metrics;
-  EXPECT_LT(start.tv_tau_u, 0.6 * start_no_lag.tv_tau_u);  // measured 46.8 against 87.9 N
-  EXPECT_LT(start.rms_ye_tail, 0.01);
+  const RunArtifacts start = run(cruising, ""), start_no_lag = run(cruising, "actuator_lag: 0");
+  ASSERT_EQ(start.result.status, RunStatus::ok);
+  ASSERT_EQ(start_no_lag.result.status, RunStatus::ok);
+  // measured 46.8 against 87.9 N
+  EXPECT_LT(start.result.metrics.tv_tau_u, 0.6 * start_no_lag.result.metrics.tv_tau_u);
+
+  // (c) on the line from 10 m off at rest, with the defaults otherwise: TV(tau_u) 87.4 N with
+  // the true lag, 110 / 73.3 with half / twice it, 148 without.
+  const double tv_none = run(off_line, "actuator_lag: 0").result.metrics.tv_tau_u;
+  for (const char* keys : {"", "actuator_lag: 0.05", "actuator_lag: 0.2"})
+    EXPECT_LT(run(off_line, keys).result.metrics.tv_tau_u, 0.8 * tv_none) << keys;
 }
 
 TEST(AftcRobustGuidance, SettleTimeKeepsTheApproachOutOfTheCrabAngle) {

@@ -111,7 +111,8 @@ AftcController::AftcController(ControllerContext ctx, AftcParams params)
   beta_guard_ = switch_on(params_.beta_windup_guard);
   model_sideslip_ = params_.sideslip_compensation == "model" && params_.use_fcdo;
   side_force_filtered_ = model_sideslip_ && params_.side_force_filter_time > 0.0;
-  if (params_.actuator_lag > 0.0) lag_factor_ = 1.0 - std::exp(-h / params_.actuator_lag);
+  if (params_.actuator_lag > 0.0 && params_.use_fcdo)
+    lag_factor_ = 1.0 - std::exp(-h / params_.actuator_lag);
   los_ = params_.guidance_law == "los";
   if (!los_ && params_.guidance_law != "ialos")
     throw std::invalid_argument("guidance_law must be ialos or los");
@@ -136,7 +137,6 @@ AftcState AftcController::collect() const {
   s.zeta_u = zeta_u_.value();
   s.side_force_filter = side_force_filter_.state();
   s.produced = produced_;
-  s.produced_started = produced_started_;
   return s;
 }
 
@@ -153,7 +153,6 @@ void AftcController::restore(const AftcState& s) {
   zeta_u_.set_state(s.zeta_u);
   side_force_filter_.set_state(s.side_force_filter);
   produced_ = s.produced;
-  produced_started_ = s.produced_started;
 }
 
 void AftcController::front_end(const Measurement& m, AftcStep& st, bool observe_side_force) const {
@@ -200,7 +199,9 @@ double AftcController::external_side_force(const Measurement& m, const FcdoEstim
   const ManeuveringTerms& t = ctx_.nominal_terms;
   const NominalAccel diag = nominal_accel(M, m.u, m.v, m.r);
   const double n_v = sway_numerator(M, t, m.u, m.v, m.r);
-  const double tau_r = last_.command.tau_r + last_.delta_tau.tau_r;
+  // The yaw moment acting: the applied one, or with the actuator lag the one produced by now.
+  const double tau_r =
+      lag_factor_ > 0.0 ? produced_.tau_r : last_.command.tau_r + last_.delta_tau.tau_r;
   const double r_dot = diag.f_r + (tau_r + e.d_hat.r) / M.m33;
   return e.d_hat.v - (n_v - M.m22 * diag.f_v) + t.m23 * r_dot;
 }
@@ -228,8 +229,10 @@ void AftcController::reset(const Measurement& m) {
   zeta_r_.reset(0.0);
   zeta_u_.reset(0.0);
   side_force_filter_.set_state({});  // started by the first update's estimate
-  produced_ = Wrench{};
-  produced_started_ = false;  // at rest on the first update's applied command
+  // The actuators start producing what holds the measured velocity (the nominal model's
+  // C nu + D nu, within what they can produce): nothing at rest; at cruising speed its drag.
+  const BodyForce hold = fcdo_.coriolis_damping(m0.u, m0.v, m0.r);
+  produced_ = ctx_.achievable(Wrench{hold.u, hold.r});
   settled_time_ = 0.0;
   state_ = collect();
   last_ = AftcStep{};
@@ -325,10 +328,6 @@ Wrench AftcController::update(const Measurement& m) {
   // and hand it back to the command (docs/equations.md, "Actuator lag").
   Wrench tau_seen = applied;
   if (lag_factor_ > 0.0) {
-    if (!produced_started_) {
-      produced_ = applied;
-      produced_started_ = true;
-    }
     tau_seen = produced_;
     produced_.tau_u += lag_factor_ * (applied.tau_u - produced_.tau_u);
     produced_.tau_r += lag_factor_ * (applied.tau_r - produced_.tau_r);

@@ -279,7 +279,6 @@ struct AftcState {
   SecondOrderLowPassState side_force_filter;
   // Robust, actuator lag: the force the actuators have produced (N, N m), eq. (28)'s tau.
   Wrench produced;
-  bool produced_started = false;  // false until the first update's applied command
 };
 
 /// One update's intermediate quantities, all from the states at its start (so they match the
@@ -379,7 +378,6 @@ class AftcController final : public Controller {
   bool side_force_filtered_ = false;      // side_force_filter_time > 0 with the model sideslip
   double lag_factor_ = 0.0;  // robust, actuator lag: 1 - exp(-h / actuator_lag), 0 when off
   Wrench produced_;          // its state (AftcState::produced)
-  bool produced_started_ = false;
   SingleParameterEstimator theta_r_, theta_u_;
   FiniteTimeAuxiliary zeta_r_, zeta_u_;
   AftcState state_;
