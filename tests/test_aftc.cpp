@@ -49,7 +49,11 @@ bool all_finite(const AftcState& s) {
                       s.Theta_r_hat,
                       s.Theta_u_hat,
                       s.zeta_r,
-                      s.zeta_u};
+                      s.zeta_u,
+                      s.side_force_filter.y1,
+                      s.side_force_filter.y2,
+                      s.produced.tau_u,
+                      s.produced.tau_r};
   for (double x : v)
     if (!std::isfinite(x)) return false;
   return true;
@@ -61,7 +65,11 @@ bool same(const AftcState& a, const AftcState& b) {
          a.td3.v2 == b.td3.v2 && a.td3.v3 == b.td3.v3 && a.td2.v4 == b.td2.v4 &&
          a.td2.v5 == b.td2.v5 && a.fcdo.p_u == b.fcdo.p_u && a.fcdo.p_v == b.fcdo.p_v &&
          a.fcdo.p_r == b.fcdo.p_r && a.Theta_r_hat == b.Theta_r_hat &&
-         a.Theta_u_hat == b.Theta_u_hat && a.zeta_r == b.zeta_r && a.zeta_u == b.zeta_u;
+         a.Theta_u_hat == b.Theta_u_hat && a.zeta_r == b.zeta_r && a.zeta_u == b.zeta_u &&
+         a.side_force_filter.y1 == b.side_force_filter.y1 &&
+         a.side_force_filter.y2 == b.side_force_filter.y2 &&
+         a.side_force_filter.started == b.side_force_filter.started &&
+         a.produced.tau_u == b.produced.tau_u && a.produced.tau_r == b.produced.tau_r;
 }
 
 /// Collects keys; optionally poisons one key (-inf, or an unknown choice; NaN would be `auto`).
@@ -622,6 +630,36 @@ TEST(AftcController, NonFiniteMeasurementReturnsSafeCommandAndRaisesFault) {
   EXPECT_TRUE(all_finite(e.state()));
   e.update(good);
   EXPECT_FALSE(e.fault());
+}
+
+TEST(AftcController, FaultKeepsTheSideForceFilterAndTheProducedForce) {
+  // The robust profile's own states (side-force filter, actuator lag) are kept on a fault like
+  // the others: non-finite measurements, and a finite one that overflows the law (u = 1.7e308:
+  // the states are restored), leave them as they were.
+  AftcParams p;  // robust
+  p.sideslip_compensation = "model";
+  p.side_force_filter_time = 2.0;
+  p.actuator_lag = 0.1;
+  AftcController c(context(), p);
+  const Measurement good{0.0, 1.0, 10.0, 0.2, 0.9, 0.05, 0.01};
+  c.reset(good);
+  for (int k = 0; k < 20; ++k)
+    c.update(Measurement{k * kH, 1.0 + k * kH, 10.0, 0.2, 0.9, 0.05, 0.01});
+  ASSERT_FALSE(c.fault());
+  const AftcState before = c.state();
+  ASSERT_TRUE(before.side_force_filter.started);
+  ASSERT_NE(before.side_force_filter.y1, 0.0);  // both states in play, so the check means something
+  ASSERT_NE(before.produced.tau_u, 0.0);
+  for (const Measurement& bad : {Measurement{0.3, NAN, 10.0, 0.2, 0.9, 0.05, 0.01},
+                                 Measurement{0.3, 1.2, 10.0, 0.2, 0.9, 0.05, INFINITY},
+                                 Measurement{0.3, 1.2, 10.0, 0.2, 1.7e308, 0.05, 0.01}}) {
+    c.update(bad);
+    EXPECT_TRUE(c.fault());
+    EXPECT_TRUE(same(c.state(), before));
+    EXPECT_TRUE(all_finite(c.state()));
+  }
+  c.update(Measurement{0.3, 1.2, 10.0, 0.2, 0.9, 0.05, 0.01});
+  EXPECT_FALSE(c.fault());
 }
 
 TEST(AftcController, AblationsSwitchTheirParts) {
