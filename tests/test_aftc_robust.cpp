@@ -272,18 +272,19 @@ TEST(AftcRobustObserver, ActuatorLagIsTheThrustersOwnAndEndsTheLoopThroughIt) {
   ASSERT_EQ(no_lag.result.status, RunStatus::ok);
   EXPECT_GT(no_lag.result.metrics.saturated_fraction_tail_tau_u, 0.1);
   EXPECT_EQ(lag.result.metrics.saturated_fraction_tail_tau_u, 0.0);
-  // measured 150 against 37,254 N m
+  // measured 146 against 37,257 N m (150 against 37,254 from the waterline)
   EXPECT_LT(lag.result.metrics.tv_tau_r, 0.01 * no_lag.result.metrics.tv_tau_r);
 
   const std::string cruising = "x: 0, y: 0, psi_deg: 0, u: 0.75";
   const RunArtifacts start = run(cruising, ""), start_no_lag = run(cruising, "actuator_lag: 0");
   ASSERT_EQ(start.result.status, RunStatus::ok);
   ASSERT_EQ(start_no_lag.result.status, RunStatus::ok);
-  // measured 46.8 against 87.9 N
+  // measured 5.77 against 9.78 N from the trimmed start (docs/vessels.md); 46.8 against 87.9
+  // when the hull started at the waterline and sank into its trim
   EXPECT_LT(start.result.metrics.tv_tau_u, 0.6 * start_no_lag.result.metrics.tv_tau_u);
 
-  // (c) on the line from 10 m off at rest, with the defaults otherwise: TV(tau_u) 87.4 N with
-  // the true lag, 110 / 73.3 with half / twice it, 148 without.
+  // (c) on the line from 10 m off at rest, with the defaults otherwise: TV(tau_u) 58.1 N with
+  // the true lag, 62.3 / 58.1 with half / twice it, 111 without.
   const double tv_none = run(off_line, "actuator_lag: 0").result.metrics.tv_tau_u;
   for (const char* keys : {"", "actuator_lag: 0.05", "actuator_lag: 0.2"})
     EXPECT_LT(run(off_line, keys).result.metrics.tv_tau_u, 0.8 * tv_none) << keys;

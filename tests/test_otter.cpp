@@ -15,6 +15,7 @@
 #include "coxswain/scenario/scenario.hpp"
 #include "coxswain/sim/closed_loop.hpp"
 #include "coxswain/vessel/otter.hpp"
+#include "coxswain/vessel/otter_steady_state.hpp"
 #include "coxswain/vessel/thrusters.hpp"
 
 using namespace coxswain;
@@ -256,6 +257,53 @@ TEST(OtterClosedLoop, LosPidFollowsALineSeeingOnlyTheHorizontalPlane) {
     EXPECT_LE(data[k * rec.columns() + n1c], s.truth.otter->n_max);
     EXPECT_GE(data[k * rec.columns() + n1c], s.truth.otter->n_min);
   }
+}
+
+TEST(OtterClosedLoop, StartIsAnEquilibriumAfloatInItsTrim) {
+  // At rest and cruising the start state is at rest in every degree of freedom but the forward
+  // run, with the shafts holding it: nu' = 0 and z' = 0 under its own shaft speeds. The payload
+  // sinks the hull 3.8-4.2 cm and trims it bow up (theta < 0); astern the waterline is kept.
+  const OtterModel m = make_otter_model(OtterParams{});
+  for (const double u : {0.0, 0.75, 1.5, 3.0}) {
+    const OtterState s = otter_start_state(m, VesselState{1.0, 2.0, 7.0, u, 0.0, 0.0});
+    EXPECT_EQ(s.nu[0], u);
+    EXPECT_NEAR(s.eta[5], 7.0 - 2.0 * kPi, 1e-15);
+    EXPECT_GT(s.eta[2], 0.03) << u;
+    EXPECT_LT(s.eta[4], -0.02) << u;
+    EXPECT_EQ(s.n[0], s.n[1]);
+    OtterState ds;
+    otter_derivative(m, s, attitude_trig(s), s.n, 0.0, 0.0, {}, ds);
+    for (int i = 0; i < 6; ++i) EXPECT_NEAR(ds.nu[i], 0.0, 1e-9) << "u " << u << " axis " << i;
+    EXPECT_NEAR(ds.eta[2], 0.0, 1e-9) << u;
+    EXPECT_NEAR(ds.n[0], 0.0, 1e-9) << u;
+  }
+  const OtterState astern = otter_start_state(m, VesselState{0.0, 0.0, 0.0, -0.5, 0.0, 0.0});
+  EXPECT_EQ(astern.eta[2], 0.0);
+  EXPECT_NEAR(astern.n[0] * std::abs(astern.n[0]) * m.k_neg * 2.0, -m.D[0] * 0.5, 1e-9);
+}
+
+TEST(OtterClosedLoop, CruisingStartOnTheLineDoesNotBob) {
+  // Started on the line at the speed it is asked to keep, the hull neither drops nor pitches:
+  // heave and trim stay within 1 mm and 1 mrad of the start over 30 s (upright at the
+  // waterline it fell 4 cm and pitched 39 mrad in the first 0.7 s).
+  Scenario s = default_scenario({"vessel.preset=otter", "controller.type=los-pid",
+                                 "controller.u_d=1.5", "initial_state.u=1.5", "duration=30"});
+  auto c = make_controller(s);
+  Recorder rec(record_columns(*c, nullptr, &s.loop, &s.truth), record_capacity(s.loop));
+  const RunResult r = simulate(s.loop, s.truth, s.initial, *c, &rec);
+  ASSERT_EQ(r.status, RunStatus::ok) << r.reason;
+  const std::size_t z = rec.column_index("z"), th = rec.column_index("theta_pitch");
+  ASSERT_NE(z, Recorder::npos);
+  const auto data = rec.data();
+  const double z0 = data[z], th0 = data[th];
+  EXPECT_GT(z0, 0.04);
+  double dz = 0.0, dth = 0.0;
+  for (std::size_t k = 0; k < rec.rows(); ++k) {
+    dz = std::max(dz, std::abs(data[k * rec.columns() + z] - z0));
+    dth = std::max(dth, std::abs(data[k * rec.columns() + th] - th0));
+  }
+  EXPECT_LT(dz, 1e-3);
+  EXPECT_LT(dth, 1e-3);
 }
 
 TEST(OtterClosedLoop, RecordColumnsAreUniqueWithEverySectionOn) {

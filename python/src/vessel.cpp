@@ -9,6 +9,7 @@
 #include "bindings.hpp"
 #include "coxswain/core/math.hpp"
 #include "coxswain/sim/integrator.hpp"
+#include "coxswain/vessel/otter_steady_state.hpp"
 #include "coxswain/vessel/thrusters.hpp"
 
 namespace coxswain::python {
@@ -192,23 +193,12 @@ void bind_vessel(py::module_& m) {
       .def(
           "initial_state",
           [](const Vessel& v, const VesselState& s) {
-            const OtterModel& m = otter_of(v, "initial_state()");
-            OtterState o;
-            o.eta[0] = s.x;
-            o.eta[1] = s.y;
-            o.eta[5] = wrap_to_pi(s.psi);
-            o.nu[0] = s.u;
-            o.nu[1] = s.v;
-            o.nu[5] = s.r;
-            const auto n = allocate(m, {m.D[0] * s.u, 0.0});
-            o.n[0] = n[0];
-            o.n[1] = n[1];
-            return o;
+            return otter_start_state(otter_of(v, "initial_state()"), s);
           },
           py::arg("state"),
           "The Otter's OtterState for a horizontal VesselState as coxswain.run starts it: "
-          "upright at the waterline, psi wrapped, the shafts at the speed that holds the surge "
-          "speed (D11 u = T1 + T2).")
+          "afloat in the heave and trim of the straight run at its surge speed (at rest: the "
+          "draft under the payload), psi wrapped, the shafts at the speeds that hold that run.")
       .def(
           "derivative",
           [](const Vessel& v, const VesselState& s, std::pair<double, double> tau,

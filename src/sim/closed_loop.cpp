@@ -7,6 +7,7 @@
 #include "coxswain/core/math.hpp"
 #include "coxswain/guidance/path_frame.hpp"
 #include "coxswain/sim/record_envelope.hpp"
+#include "coxswain/vessel/otter_steady_state.hpp"
 
 namespace coxswain {
 
@@ -124,17 +125,9 @@ ClosedLoop::ClosedLoop(const LoopConfig& cfg, const PlantTruth& truth, const Ves
     progress_.emplace(poly->waypoints(), ctx.route.acceptance_radius);
   if (progress_) result_.waypoints.resize(progress_->visits().size());  // finish() copies into it
   if (truth.otter) {
-    // The horizontal state as given, upright at the waterline, the propellers already turning at
-    // the speed that holds the initial surge speed (D11 u = T1 + T2, docs/vessels.md).
+    // Afloat in its trim, the shafts holding the initial speed (otter_start_state()).
     thrusters_ = otter_thrusters(*truth.otter);
-    otter_ = OtterState{};
-    otter_.eta[0] = state_.x;
-    otter_.eta[1] = state_.y;
-    otter_.eta[5] = state_.psi;
-    otter_.nu[0] = state_.u;
-    otter_.nu[1] = state_.v;
-    otter_.nu[5] = state_.r;
-    allocate_twin(thrusters_, {truth.otter->D[0] * state_.u, 0.0}, otter_.n);
+    otter_ = otter_start_state(*truth.otter, state_);
     n_cmd_[0] = otter_.n[0];
     n_cmd_[1] = otter_.n[1];
   }

@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "coxswain/core/math.hpp"
+#include "coxswain/vessel/thrusters.hpp"
+
 namespace coxswain {
 namespace {
 
@@ -68,9 +71,8 @@ bool solve(double J[kUnknowns][kUnknowns], double f[kUnknowns], double dx[kUnkno
 
 }  // namespace
 
-SteadyTurn otter_steady_turn(const OtterModel& m, double u, double kappa) {
-  SteadyTurn out;
-  out.u = u;
+OtterSteadyState otter_steady_state(const OtterModel& m, double u, double kappa) {
+  OtterSteadyState out;
   // Start: the nominal diagonal model's horizontal turn, level, at the hull's static draft
   // (heave from the payload weight on G33).
   const SteadyTurn guess = steady_turn(otter_nominal(m), u, kappa);
@@ -114,16 +116,41 @@ SteadyTurn otter_steady_turn(const OtterModel& m, double u, double kappa) {
     fn = nn;
   }
   if (!(fn < 1e-9)) return out;
-  const OtterState s = turn_state(u, x);
-  out.v = x[0];
-  out.r = s.nu[5];
-  out.beta = std::atan2(out.v, out.u);
-  if (!(std::abs(out.beta) < kSteadyTurnMaxSideslip)) return out;
+  out.state = turn_state(u, x);
+  if (!(std::abs(std::atan2(x[0], u)) < kSteadyTurnMaxSideslip)) return out;
   out.exists = true;
   out.tau_u = x[6];
   out.tau_r = x[7];
-  out.roll = x[3];
   return out;
+}
+
+SteadyTurn otter_steady_turn(const OtterModel& m, double u, double kappa) {
+  SteadyTurn out;
+  out.u = u;
+  const OtterSteadyState st = otter_steady_state(m, u, kappa);
+  if (!st.exists) return out;
+  out.exists = true;
+  out.v = st.state.nu[1];
+  out.r = st.state.nu[5];
+  out.beta = std::atan2(out.v, out.u);
+  out.tau_u = st.tau_u;
+  out.tau_r = st.tau_r;
+  out.roll = st.state.eta[3];
+  return out;
+}
+
+OtterState otter_start_state(const OtterModel& m, const VesselState& s) {
+  const OtterSteadyState trim = otter_steady_state(m, std::max(s.u, 0.0), 0.0);
+  const bool trimmed = trim.exists && s.u >= 0.0;
+  OtterState o = trimmed ? trim.state : OtterState{};
+  o.eta[0] = s.x;
+  o.eta[1] = s.y;
+  o.eta[5] = wrap_to_pi(s.psi);
+  o.nu[0] = s.u;
+  o.nu[1] = s.v;
+  o.nu[5] = s.r;
+  allocate_twin(otter_thrusters(m), {trimmed ? trim.tau_u : m.D[0] * s.u, 0.0}, o.n);
+  return o;
 }
 
 }  // namespace coxswain

@@ -102,15 +102,25 @@ def test_otter_state_fields_tuples_and_pickling():
     assert s.eta[4] == -0.05
 
 
-def test_initial_state_is_upright_with_the_shafts_holding_the_surge_speed():
+def test_initial_state_floats_in_its_trim_with_the_shafts_holding_the_run():
     vessel = coxswain.Vessel("otter")
     o = vessel.initial_state(coxswain.VesselState(x=1, y=2, psi=7.0, u=1.5, v=0.1, r=0.02))
-    assert (o.z, o.phi, o.theta, o.w, o.p, o.q) == (0, 0, 0, 0, 0, 0)
+    assert (o.x, o.y, o.u, o.v, o.r) == (1, 2, 1.5, 0.1, 0.02)
     assert o.psi == pytest.approx(7.0 - 2 * math.pi, abs=1e-15)
     assert o.n1 == o.n2
-    # D11 u = T1 + T2 = 2 k_pos n^2 with D11 = 24.4 g / 6 knots and k_pos = 0.02216 / 2.
+    k_pos = 0.02216 / 2
+    for u in (0.0, 1.5):
+        o = vessel.initial_state(coxswain.VesselState(u=u))
+        assert o.z > 0.03 and o.theta < -0.02  # sunk and trimmed by the payload
+        # An equilibrium: under the thrust of its own shaft speeds nothing but x changes.
+        thrust = sum((k_pos if n >= 0 else 0.006445) * n * abs(n) for n in (o.n1, o.n2))
+        rates = vessel.derivative(o, (thrust, 0.0))
+        assert max(abs(x) for x in (*rates.eta[1:], *rates.nu)) < 1e-9
+    # Astern: upright at the waterline, D11 u = T1 + T2 (D11 = 24.4 g / 6 knots).
+    o = vessel.initial_state(coxswain.VesselState(u=-0.5))
+    assert (o.z, o.theta) == (0, 0)
     d11 = 24.4 * 9.81 / (6 * 0.5144)
-    assert 2 * (0.02216 / 2) * o.n1**2 == pytest.approx(d11 * 1.5, rel=1e-12)
+    assert 2 * 0.006445 * o.n1 * abs(o.n1) == pytest.approx(-d11 * 0.5, rel=1e-12)
 
 
 def test_three_dof_and_six_dof_calls_do_not_mix():

@@ -20,4 +20,21 @@ namespace coxswain {
 /// 1e-9 in 60 iterations) or the sideslip passes 80 degrees. roll is phi.
 SteadyTurn otter_steady_turn(const OtterModel& m, double u, double kappa);
 
+/// The whole 6-DOF state of that steady turn (propellers idle, n = 0: the turn's force and
+/// moment are tau_u, tau_r) and whether Newton converged; exists = false as above.
+struct OtterSteadyState {
+  bool exists = false;
+  OtterState state;
+  double tau_u = 0.0, tau_r = 0.0;
+};
+OtterSteadyState otter_steady_state(const OtterModel& m, double u, double kappa);
+
+/// The 6-DOF state a run starts from for the horizontal state `s` (coxswain run, the Python
+/// Vessel.initial_state): x, y, psi (wrapped), u, v, r as given, the heave, heel and trim (and
+/// w, p, q) of the straight run at surge speed u (at rest: the draft and trim under the payload),
+/// and the shafts at the speeds whose thrusts hold that run (its tau_u, no yaw moment), so that a
+/// start is not a drop into the water. Astern (u < 0) or where the trim is not found: upright at
+/// the waterline with the shafts at D11 u.
+OtterState otter_start_state(const OtterModel& m, const VesselState& s);
+
 }  // namespace coxswain
