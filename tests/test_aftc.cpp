@@ -52,6 +52,12 @@ bool all_finite(const AftcState& s) {
                       s.zeta_u,
                       s.side_force_filter.y1,
                       s.side_force_filter.y2,
+                      s.side_force_frequency.prefilter.y1,
+                      s.side_force_frequency.prefilter.y2,
+                      s.side_force_frequency.power[0],
+                      s.side_force_frequency.power[1],
+                      s.side_force_frequency.curvature[0],
+                      s.side_force_frequency.curvature[1],
                       s.produced.tau_u,
                       s.produced.tau_r};
   for (double x : v)
@@ -69,6 +75,13 @@ bool same(const AftcState& a, const AftcState& b) {
          a.side_force_filter.y1 == b.side_force_filter.y1 &&
          a.side_force_filter.y2 == b.side_force_filter.y2 &&
          a.side_force_filter.started == b.side_force_filter.started &&
+         a.side_force_frequency.prefilter.y1 == b.side_force_frequency.prefilter.y1 &&
+         a.side_force_frequency.prefilter.y2 == b.side_force_frequency.prefilter.y2 &&
+         a.side_force_frequency.prefilter.started == b.side_force_frequency.prefilter.started &&
+         a.side_force_frequency.power[0] == b.side_force_frequency.power[0] &&
+         a.side_force_frequency.power[1] == b.side_force_frequency.power[1] &&
+         a.side_force_frequency.curvature[0] == b.side_force_frequency.curvature[0] &&
+         a.side_force_frequency.curvature[1] == b.side_force_frequency.curvature[1] &&
          a.produced.tau_u == b.produced.tau_u && a.produced.tau_r == b.produced.tau_r;
 }
 
@@ -362,6 +375,7 @@ TEST(AftcParams, KeysAreThePaperNames) {
                                              "sideslip_filter_time",
                                              "sideslip_preview_time",
                                              "side_force_filter_time",
+                                             "side_force_frequency_time",
                                              "cross_term_length",
                                              "r_d_max",
                                              "nn_gain_max_r",
@@ -633,12 +647,13 @@ TEST(AftcController, NonFiniteMeasurementReturnsSafeCommandAndRaisesFault) {
 }
 
 TEST(AftcController, FaultKeepsTheSideForceFilterAndTheProducedForce) {
-  // The robust profile's own states (side-force filter, actuator lag) are kept on a fault like
-  // the others: non-finite measurements, and a finite one that overflows the law (u = 1.7e308:
-  // the states are restored), leave them as they were.
+  // The robust profile's own states (side-force filter and its frequency estimate, actuator lag)
+  // are kept on a fault like the others: non-finite measurements, and a finite one that
+  // overflows the law (u = 1.7e308: the states are restored), leave them as they were.
   AftcParams p;  // robust
   p.sideslip_compensation = "model";
   p.side_force_filter_time = 2.0;
+  p.side_force_frequency_time = 50.0;  // on even without a zero (paper-usv's course has none)
   p.actuator_lag = 0.1;
   AftcController c(context(), p);
   const Measurement good{0.0, 1.0, 10.0, 0.2, 0.9, 0.05, 0.01};
@@ -650,6 +665,7 @@ TEST(AftcController, FaultKeepsTheSideForceFilterAndTheProducedForce) {
   ASSERT_TRUE(before.side_force_filter.started);
   ASSERT_NE(before.side_force_filter.y1, 0.0);  // both states in play, so the check means something
   ASSERT_NE(before.produced.tau_u, 0.0);
+  ASSERT_NE(before.side_force_frequency.power[1], 0.0);
   for (const Measurement& bad : {Measurement{0.3, NAN, 10.0, 0.2, 0.9, 0.05, 0.01},
                                  Measurement{0.3, 1.2, 10.0, 0.2, 0.9, 0.05, INFINITY},
                                  Measurement{0.3, 1.2, 10.0, 0.2, 1.7e308, 0.05, 0.01}}) {

@@ -173,6 +173,9 @@ TEST(WrongWayCourse, RobustRulesSlowTheGuidanceBelowTheZero) {
     EXPECT_EQ(p.sideslip_compensation, "model");
     EXPECT_DOUBLE_EQ(p.sideslip_filter_time, 0.3 * p.Delta / u_d);
     EXPECT_DOUBLE_EQ(p.sideslip_preview_time, 1.5 * p.sideslip_filter_time);
+    // The side-force shaping's averages over 1 / z ("Side-force shaping"); none in the paper's.
+    EXPECT_DOUBLE_EQ(p.side_force_frequency_time, 1.0 / z) << u_d;
+    EXPECT_EQ(resolve_aftc_params(AftcParams::paper(), ctx).side_force_frequency_time, 0.0);
     // r_d_max: the rate whose steady turn of the nominal model slips 0.5 rad (below 2 u_d / L
     // and 0.8 tau_r / d33 for this hull), found on the general model's own steady turn.
     const double U = u_d / std::cos(0.5);
@@ -188,6 +191,7 @@ TEST(WrongWayCourse, RobustRulesSlowTheGuidanceBelowTheZero) {
   EXPECT_EQ(p.sideslip_compensation, "on");
   EXPECT_EQ(p.sideslip_preview_time, 0.0);
   EXPECT_EQ(p.side_force_filter_time, 0.0);
+  EXPECT_EQ(p.side_force_frequency_time, 0.0);
   EXPECT_DOUBLE_EQ(p.sideslip_filter_time, 0.1 * p.Delta / 0.2);
   EXPECT_DOUBLE_EQ(p.r_d_max, std::min({0.8 * 1.5 / d.params.d33, 2.0 * 0.2 / d.length,
                                         std::tan(0.5) * d.params.d22 / d.params.m11}));
@@ -329,23 +333,28 @@ RunArtifacts sway_force_run(double u_d, double omega, const std::string& keys, d
       "aftc");
 }
 
+/// Under sway_force_run(u_d, omega): the tail's RMS(y_e) with `keys` below `factor` times that
+/// with `other` and below `bound`, and TV(tau_r) no more than 10 % above.
+void expect_smaller_error(double u_d, double omega, const std::string& keys,
+                          const std::string& other, double factor, double bound) {
+  const RunArtifacts a = sway_force_run(u_d, omega, keys), b = sway_force_run(u_d, omega, other);
+  ASSERT_EQ(a.result.status, RunStatus::ok);
+  ASSERT_EQ(b.result.status, RunStatus::ok);
+  EXPECT_LT(a.result.metrics.rms_ye_tail, factor * b.result.metrics.rms_ye_tail) << omega;
+  EXPECT_LT(a.result.metrics.rms_ye_tail, bound) << omega;
+  EXPECT_LT(a.result.metrics.tv_tau_r, 1.1 * b.result.metrics.tv_tau_r) << omega;
+}
+
 }  // namespace
 
 TEST(WrongWayCourse, SideForceFilterFollowsASwayForceTheSideslipFilterLags) {
   // At 0.3 m/s (z = 0.055 rad/s) a sway force at 0.01 and 0.05 rad/s: with the side force
   // through 1 / (tau s + 1)^2 alone the tail's RMS(y_e) falls by more than a tenth against the
   // side force inside T_beta's low pass (16 s here; measured: a quarter at 0.01 rad/s, 14 % at
-  // 0.05), with inputs that vary no more.
-  for (const double omega : {0.01, 0.05}) {
-    const RunArtifacts filtered = sway_force_run(0.3, omega, "");
-    const RunArtifacts lagged = sway_force_run(0.3, omega, "side_force_filter_time: 0");
-    ASSERT_EQ(filtered.result.status, RunStatus::ok);
-    ASSERT_EQ(lagged.result.status, RunStatus::ok);
-    EXPECT_LT(filtered.result.metrics.rms_ye_tail, 0.9 * lagged.result.metrics.rms_ye_tail)
-        << omega;
-    EXPECT_LT(filtered.result.metrics.rms_ye_tail, 0.1) << omega;
-    EXPECT_LT(filtered.result.metrics.tv_tau_r, 1.1 * lagged.result.metrics.tv_tau_r) << omega;
-  }
+  // 0.05), with inputs that vary no more. (The filter alone: its shaping, tested below, off.)
+  for (const double omega : {0.01, 0.05})
+    expect_smaller_error(0.3, omega, "side_force_frequency_time: 0", "side_force_filter_time: 0",
+                         0.9, 0.1);
 }
 
 TEST(WrongWayCourse, AFasterSideForceFilterCyclesThroughTheModelsDeviation) {
@@ -353,22 +362,47 @@ TEST(WrongWayCourse, AFasterSideForceFilterCyclesThroughTheModelsDeviation) {
   // plant's deviation from the nominal model in the heading loop's own motion, closes a limit
   // cycle at about omega_h (TV(tau_r) over ten times the rule's); without the deviation the same
   // filter does not cycle.
-  const RunArtifacts rule = sway_force_run(0.3, 0.05, "");
-  const RunArtifacts fast = sway_force_run(0.3, 0.05, "side_force_filter_time: 1.5");
-  const RunArtifacts exact = sway_force_run(0.3, 0.05, "side_force_filter_time: 1.5", 0.0);
+  // (the filter alone: its shaping off)
+  const std::string off = "side_force_frequency_time: 0";
+  const RunArtifacts rule = sway_force_run(0.3, 0.05, off);
+  const RunArtifacts fast = sway_force_run(0.3, 0.05, off + ", side_force_filter_time: 1.5");
+  const RunArtifacts exact = sway_force_run(0.3, 0.05, off + ", side_force_filter_time: 1.5", 0.0);
   for (const RunArtifacts* r : {&rule, &fast, &exact}) ASSERT_EQ(r->result.status, RunStatus::ok);
   EXPECT_GT(fast.result.metrics.tv_tau_r, 10.0 * rule.result.metrics.tv_tau_r);
   EXPECT_LT(exact.result.metrics.tv_tau_r, 2.0 * rule.result.metrics.tv_tau_r);
 }
 
+TEST(WrongWayCourse, SideForceShapingAnswersASwayForceAboveTheZero) {
+  // At 0.15 m/s (z = 0.022 rad/s) a sway force at 0.05 rad/s, above the zero, where the heading
+  // that cancels it is 0.40 of the static compensation with a lead of 66 degrees: unshaped the
+  // compensation (gain 1, the filter's lag) leaves 0.128 m of RMS(y_e) in the tail, shaped
+  // 0.021 m (measured); at 0.01 rad/s, below the zero, 0.195 against 0.317 m. The inputs vary no
+  // more. The estimate of the side force's frequency ends within 10 % of the force's own.
+  expect_smaller_error(0.15, 0.01, "", "side_force_frequency_time: 0", 0.7, 0.25);
+  expect_smaller_error(0.15, 0.05, "", "side_force_frequency_time: 0", 0.25, 0.05);
+  const Scenario s = load_scenario_text(
+      "duration: 1500\npath: {type: straight}\n"
+      "vessel: {preset: cybership2, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1}}\n"
+      "environment: {disturbance: {v: {terms: [{amplitude: 0.01, omega: 0.05}]}}}\n"
+      "initial_state: {x: 0, y: 0, psi_deg: 0, u: 0.15}\ncontroller: {type: aftc, u_d: 0.15}\n",
+      "cs2-sway-force");
+  AftcController c(controller_context(s), s.controller.aftc);
+  ASSERT_EQ(simulate(s.loop, s.truth, s.initial, c, nullptr).status, RunStatus::ok);
+  const FrequencyEstimatorState& f = c.last_step().state.side_force_frequency;
+  ASSERT_GT(f.power[1], 0.0);
+  EXPECT_NEAR(std::sqrt(f.curvature[1] / f.power[1]), 0.05, 0.005);
+}
+
 TEST(WrongWayCourse, SideForceTakenIsTheFiltersValuePlusTheSideslipFiltersLead) {
   // Under a sway force that changes, the side force the compensation takes in an update is
   // y1 + T_beta (y2 - y1) / tau of the filter's states at the update's start, with T_beta the
-  // sideslip filter's own time constant, and it differs from the estimate itself.
+  // sideslip filter's own time constant, and it differs from the estimate itself (without the
+  // shaping, which "SideForceShaping..." below takes up).
   const Scenario s = load_scenario_text(
       "duration: 300\npath: {type: straight}\nvessel: {preset: cybership2}\n"
       "environment: {disturbance: {v: {terms: [{amplitude: 0.01, omega: 0.05}]}}}\n"
-      "initial_state: {x: 0, y: 0, psi_deg: 0, u: 0.3}\ncontroller: {type: aftc, u_d: 0.3}\n",
+      "initial_state: {x: 0, y: 0, psi_deg: 0, u: 0.3}\n"
+      "controller: {type: aftc, u_d: 0.3, aftc: {side_force_frequency_time: 0}}\n",
       "cs2-side-force-lead");
   AftcController c(controller_context(s), s.controller.aftc);
   ASSERT_GT(c.params().side_force_filter_time, 0.0);

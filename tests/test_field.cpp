@@ -558,12 +558,11 @@ TEST(FieldRun, CaseRerunWritesTheRunOutputsWithTheBatteryRowsMetrics) {
 // Issue 10's goal on the test suite's reduced battery: AFTC with the scenario defaults (the robust
 // profile) succeeds on every feasible case; a failure prints the case and its rerun command.
 TEST(FieldRun, AftcWithTheScenarioDefaultsSucceedsOnTheWholeReducedBattery) {
-  // The shipped battery at --stride 24 (every value of every axis). Every feasible case succeeds
-  // but the full CyberShip II under the paper's strong disturbance: its sway force of
-  // 2 sin(0.05 t) (scaled) acts near and above the course's right-half-plane zero, where no
-  // heading command can answer it (docs/field.md, "The full CyberShip II"; issue 10 stays open
-  // for it). Held with the heading fixed, the hull alone would drift with an RMS of 0.074 m;
-  // those runs are held to twice the criterion instead.
+  // The shipped battery at --stride 24 (every value of every axis): every feasible case
+  // succeeds, the full CyberShip II under the paper's strong disturbance included. Its sway force
+  // of 2 sin(0.05 t) (scaled) acts above the course's right-half-plane zero at half speed, which
+  // the side-force shaping answers (docs/equations.md, "Side-force shaping"); before it those
+  // cases ended 0.13 m off in the tail and were held here to twice the criterion.
   FieldOptions o;
   o.battery = std::string(kDefaultFieldBattery);
   o.controllers = {"aftc"};
@@ -572,31 +571,21 @@ TEST(FieldRun, AftcWithTheScenarioDefaultsSucceedsOnTheWholeReducedBattery) {
   const FieldResult r = run_field(o);
   ASSERT_TRUE(r.complete);
   ASSERT_EQ(r.spec.vessels.size(), vessel_presets().size());
-  const std::size_t rms = index_of(metric_names(), "rms_ye_tail");
-  std::uint64_t feasible = 0, succeeded = 0, exempt = 0;
+  std::uint64_t feasible = 0, cs2_strong = 0;
   for (std::size_t i = 0; i < r.cases.size(); ++i) {
     const FieldCase& c = r.cases[i];
     if (!c.feasible()) continue;
     ++feasible;
     const FieldRun& run = r.runs[i];
-    succeeded += run.success();
     const auto& at = c.at;
-    const bool cs2_strong =
+    cs2_strong +=
         r.spec.vessels[at[std::size_t(FieldAxis::vessel)]].preset == "cybership2" &&
         r.spec.disturbances[at[std::size_t(FieldAxis::disturbance)]].preset == "paper-strong";
     std::string failures;
     for (const auto& f : run.failures) failures += " " + f;
-    const std::string rerun = field_rerun_command(r.spec, run.case_index, "aftc");
-    if (cs2_strong) {  // every criterion but the tail's RMS, and that within twice its bound
-      ++exempt;
-      for (const auto& f : run.failures) EXPECT_EQ(f, "rms_ye_tail") << rerun;
-      EXPECT_LT(run.row.metrics[rms], 0.2) << rerun;
-      continue;
-    }
-    EXPECT_TRUE(run.success()) << "case " << run.case_index << " fails:" << failures
-                               << "; rerun: " << rerun;
+    EXPECT_TRUE(run.success()) << "case " << run.case_index << " fails:" << failures << "; rerun: "
+                               << field_rerun_command(r.spec, run.case_index, "aftc");
   }
   EXPECT_GE(feasible, 60u);
-  EXPECT_GT(exempt, 0u);
-  EXPECT_GE(feasible - succeeded, 1u);  // the exemption is still needed: see docs/field.md
+  EXPECT_GT(cs2_strong, 0u);  // the hard cases are in the reduced battery
 }

@@ -28,7 +28,11 @@ bool finite(const AftcState& s) {
          finite(s.fcdo.p_v) && finite(s.fcdo.p_r) && finite(s.Theta_r_hat) &&
          finite(s.Theta_u_hat) && finite(s.zeta_r) && finite(s.zeta_u) &&
          finite(s.side_force_filter.y1) && finite(s.side_force_filter.y2) &&
-         finite(s.produced.tau_u) && finite(s.produced.tau_r);
+         finite(s.side_force_frequency.prefilter.y1) &&
+         finite(s.side_force_frequency.prefilter.y2) && finite(s.side_force_frequency.power[0]) &&
+         finite(s.side_force_frequency.power[1]) && finite(s.side_force_frequency.curvature[0]) &&
+         finite(s.side_force_frequency.curvature[1]) && finite(s.produced.tau_u) &&
+         finite(s.produced.tau_r);
 }
 
 IalosParams ialos_params(const AftcParams& p, const ControllerContext& ctx) {
@@ -113,6 +117,16 @@ AftcController::AftcController(ControllerContext ctx, AftcParams params)
   side_force_filtered_ = model_sideslip_ && params_.side_force_filter_time > 0.0;
   if (params_.actuator_lag > 0.0 && params_.use_fcdo)
     lag_factor_ = 1.0 - std::exp(-h / params_.actuator_lag);
+  if (side_force_filtered_ && params_.side_force_frequency_time > 0.0) {
+    // Side-force shaping (side_force_shaping.hpp): the zero at the speed the rules are for; the
+    // estimator's low pass at 3 z (the heading loop's own motion, several times faster, kept out
+    // of the estimate; a sinusoid's frequency is that of any linear filter's output).
+    const double tau = params_.side_force_filter_time;
+    shaping_ = {course_response(ctx_.nominal, ctx_.nominal_terms, ctx_.u_d).zero, tau,
+                params_.sideslip_filter_time, 1.0 / tau};
+    const double prefilter = shaping_.zero > 0.0 ? 1.0 / (3.0 * shaping_.zero) : tau;
+    side_force_frequency_.emplace(prefilter, params_.side_force_frequency_time);
+  }
   los_ = params_.guidance_law == "los";
   if (!los_ && params_.guidance_law != "ialos")
     throw std::invalid_argument("guidance_law must be ialos or los");
@@ -136,6 +150,7 @@ AftcState AftcController::collect() const {
   s.zeta_r = zeta_r_.value();
   s.zeta_u = zeta_u_.value();
   s.side_force_filter = side_force_filter_.state();
+  if (side_force_frequency_) s.side_force_frequency = side_force_frequency_->state();
   s.produced = produced_;
   return s;
 }
@@ -152,6 +167,7 @@ void AftcController::restore(const AftcState& s) {
   zeta_r_.set_state(s.zeta_r);
   zeta_u_.set_state(s.zeta_u);
   side_force_filter_.set_state(s.side_force_filter);
+  if (side_force_frequency_) side_force_frequency_->set_state(s.side_force_frequency);
   produced_ = s.produced;
 }
 
@@ -163,9 +179,15 @@ void AftcController::front_end(const Measurement& m, AftcStep& st, bool observe_
   // sideslip filter 1 / (T_beta s + 1) that the compensation goes through next (ialos.cpp), to
   // first order in the side force: it reaches psi_d through 1 / (tau s + 1)^2 alone. Before the
   // filter's first step (the first update) the estimate itself, as if at rest on it.
-  if (side_force_filtered_ && observe_side_force && side_force_filter_.state().started)
+  // Robust, side-force shaping: for the frequency estimated in the filtered side force
+  // (side_force_shaping.hpp; docs/equations.md, "Side-force shaping").
+  if (side_force_filtered_ && observe_side_force && side_force_filter_.state().started) {
+    const double y1 = side_force_filter_.value(), y1_rate = side_force_filter_.rate();
     st.side_force =
-        side_force_filter_.value() + params_.sideslip_filter_time * side_force_filter_.rate();
+        side_force_frequency_
+            ? shaped_side_force(y1, y1_rate, side_force_frequency_->frequency(), shaping_)
+            : y1 + params_.sideslip_filter_time * y1_rate;
+  }
   const IalosOutput& g = st.guidance = ialos_.evaluate(m, st.side_force);
 
   // eq. (34) with the raw psi_d; the TD supplies only its derivatives (docs/equations.md).
@@ -229,6 +251,7 @@ void AftcController::reset(const Measurement& m) {
   zeta_r_.reset(0.0);
   zeta_u_.reset(0.0);
   side_force_filter_.set_state({});  // started by the first update's estimate
+  if (side_force_frequency_) side_force_frequency_->set_state({});
   // The actuators start producing what holds the measured velocity (the nominal model's
   // C nu + D nu, within what they can produce): nothing at rest; at cruising speed its drag.
   const BodyForce hold = fcdo_.coriolis_damping(m0.u, m0.v, m0.r);
@@ -334,6 +357,8 @@ Wrench AftcController::update(const Measurement& m) {
   }
   if (p.use_fcdo)
     fcdo_.advance(m.u, m.v, m.r, tau_seen, h, st.fcdo);  // eq. (28), applied tau (errata)
+  if (side_force_frequency_ && side_force_filter_.state().started)
+    side_force_frequency_->advance(side_force_filter_.value(), h);  // of y1 before its step
   if (side_force_filtered_) side_force_filter_.advance(st.side_force_estimate, h);
   const bool sat_r = st.delta_tau.tau_r != 0.0, sat_u = st.delta_tau.tau_u != 0.0;
   if (p.use_nn) {

@@ -63,8 +63,9 @@ void paper_values(AftcParams& p) {  // Sec. 6.1.1 and docs/equations.md's choice
   rule(p.fcdo.boundary_layer, 0.0);
   for (double* x :
        {&p.beta_hat_max, &p.beta_settle_time, &p.sideslip_filter_time, &p.sideslip_preview_time,
-        &p.side_force_filter_time, &p.cross_term_length, &p.r_d_max, &p.Theta_r_max, &p.Theta_u_max,
-        &p.nn_gain_max_r, &p.nn_gain_max_u, &p.turn_slowdown, &p.actuator_lag})
+        &p.side_force_filter_time, &p.side_force_frequency_time, &p.cross_term_length, &p.r_d_max,
+        &p.Theta_r_max, &p.Theta_u_max, &p.nn_gain_max_r, &p.nn_gain_max_u, &p.turn_slowdown,
+        &p.actuator_lag})
     rule(*x, 0.0);
 }
 
@@ -127,6 +128,11 @@ void robust_values(AftcParams& p, const ControllerContext& ctx) {
   // deviation; faster, it closes a limit cycle there: 2.5 chosen from the battery, docs/field.md).
   const double omega_h = std::sqrt((p.heading_cross_weight + p.k_r * p.k_psi) / M.m33);  // rad/s
   rule(p.side_force_filter_time, model ? 2.5 / omega_h : 0.0);
+  // The filtered side force shaped for its own frequency (docs/equations.md, "Side-force
+  // shaping"), that frequency averaged over 1 / z, about the time the zero takes to act:
+  // a sinusoid's estimate needs no longer (it does not ripple), a transient's is forgotten then.
+  rule(p.side_force_frequency_time,
+       model && p.side_force_filter_time > 0.0 && course.zero > 0.0 ? 1.0 / course.zero : 0.0);
   // r_d within what the vessel can turn at: the steady yaw rate of 80 % of the yaw moment, the
   // rate of a turn of radius L / 2 at u_d, and the rate whose steady sideslip is 0.5 rad (m11 r /
   // d22 from the sway balance m11 u r + d22 v = 0 of eq. 4; the general model's own steady turn).

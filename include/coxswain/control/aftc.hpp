@@ -27,12 +27,15 @@
 // docs/equations.md.
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <string>
 
 #include "coxswain/control/auxiliary_system.hpp"
 #include "coxswain/control/controller.hpp"
+#include "coxswain/control/side_force_shaping.hpp"
 #include "coxswain/control/single_parameter_nn.hpp"
 #include "coxswain/core/params.hpp"
+#include "coxswain/filter/frequency_estimator.hpp"
 #include "coxswain/filter/second_order_low_pass.hpp"
 #include "coxswain/filter/tracking_differentiator.hpp"
 #include "coxswain/guidance/ialos.hpp"
@@ -95,6 +98,7 @@ struct AftcParams {
   double sideslip_filter_time = kAuto;          // its low-pass time constant (s)
   double sideslip_preview_time = kAuto;         // model: curvature read U times this ahead (s)
   double side_force_filter_time = kAuto;        // model: the side force's own low pass (s)
+  double side_force_frequency_time = kAuto;     // its shaping's frequency averaging time (s)
   double cross_term_length = kAuto;             // Lambda of the scaled cross term (m)
   double r_d_max = kAuto;                       // bound of the virtual yaw rate r_d (rad/s)
   double Theta_r_max = kAuto;                   // projection bound of Theta_r_hat
@@ -204,6 +208,12 @@ void visit_params(V& v, AftcParams& p) {
            "instead of the sideslip filter's lag; auto = 2.5 / omega_h with model, omega_h = "
            "sqrt((heading_cross_weight + k_r k_psi) / m33) the heading loop's natural frequency, "
            "else 0; 0 = the side force straight into the sideslip filter");
+  v.number("side_force_frequency_time", p.side_force_frequency_time, nonneg_a, "s",
+           "robust, with side_force_filter_time > 0: the filtered side force is shaped for the "
+           "frequency estimated in it (gain and lead of the course's right-half-plane zero z at "
+           "that frequency, the filters' lags taken back there), the estimate averaged over two "
+           "cascaded windows of this time constant; auto = 1 / z where the course has such a "
+           "zero, else 0; 0 = off");
   v.number("actuator_lag", p.actuator_lag, nonneg_a, "s",
            "robust: eq. (28) takes the applied command through a first-order lag of this time "
            "constant, the force the actuators have produced by then; auto = the thrusters' own "
@@ -277,6 +287,8 @@ struct AftcState {
   double zeta_u = 0.0;             // eq. (65) (N s)
   // Robust, model sideslip: the side force's filter (docs/equations.md, "Side-force filter").
   SecondOrderLowPassState side_force_filter;
+  // Robust, side-force shaping: the estimate of the side force's frequency ("Side-force shaping").
+  FrequencyEstimatorState side_force_frequency;
   // Robust, actuator lag: the force the actuators have produced (N, N m), eq. (28)'s tau.
   Wrench produced;
 };
@@ -376,6 +388,8 @@ class AftcController final : public Controller {
   Fcdo fcdo_;
   SecondOrderLowPass side_force_filter_;  // robust, model sideslip (a placeholder time when off)
   bool side_force_filtered_ = false;      // side_force_filter_time > 0 with the model sideslip
+  std::optional<FrequencyEstimator> side_force_frequency_;  // robust, side-force shaping, if on
+  SideForceShaping shaping_;                                // its constants
   double lag_factor_ = 0.0;  // robust, actuator lag: 1 - exp(-h / actuator_lag), 0 when off
   Wrench produced_;          // its state (AftcState::produced)
   SingleParameterEstimator theta_r_, theta_u_;

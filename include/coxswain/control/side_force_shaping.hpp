@@ -1,0 +1,31 @@
+#pragma once
+// Robust AFTC's side-force shaping (docs/equations.md, "Side-force shaping"): the side force
+// the FCDO estimates, through the side-force filter 1 / (tau s + 1)^2 (output y1, rate y1'),
+// shaped for the frequency w that FrequencyEstimator finds in it, so that the heading asked of a
+// hull whose course first turns the wrong way (right-half-plane zero z, course_response())
+// cancels a side force of that frequency. The heading that holds the course against a sway force
+// b is psi = -b / (u d22 (1 - s / z)) (linear sway row, docs/equations.md): anti-causal, but for a
+// sinusoid of frequency w it is the static compensation times 1 / (1 - j w / z) =
+// (1 + j x) / (1 + x^2), x = w / z, a gain 1 / sqrt(1 + x^2) with a phase lead atan(x). The
+// shaping applies that, with the lead weighted by x^2 / (1 + x^2) (a slow signal's rate is no
+// sinusoid's: the lead 1 / z acts on it only where the estimate says the force is fast), times
+// (1 + j w T_beta), which takes back the sideslip filter that follows (as y1 + T_beta y1' does
+// without shaping), and (1 + j w tau)^2, which takes back the side-force filter itself; a
+// complex factor c at frequency w acts on a sinusoid as Re(c) y1 + Im(c) / w y1'.
+
+namespace coxswain {
+
+struct SideForceShaping {
+  double zero = 0.0;                  // z (rad/s); 0: the course is minimum phase (x = 0)
+  double filter_time = 0.0;           // tau of the side-force filter (s)
+  double sideslip_filter_time = 0.0;  // T_beta (s)
+  double max_frequency = 0.0;         // w is clamped to this (rad/s): 1 / tau
+};
+
+/// The shaped side force for the filter's output y1 and rate y1_rate at the estimated frequency
+/// w >= 0: Re(c) y1 + Im(c) / w y1' with c = g (1 + j x q) (1 + j w T_beta) (1 + j w tau)^2,
+/// g = 1 / (1 + x^2), q = x^2 / (1 + x^2), x = w / z (Im(c) / w in closed form: finite at w = 0,
+/// where the result is y1 + (T_beta + 2 tau) y1').
+double shaped_side_force(double y1, double y1_rate, double w, const SideForceShaping& s);
+
+}  // namespace coxswain

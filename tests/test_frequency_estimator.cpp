@@ -1,0 +1,93 @@
+// FrequencyEstimator (filter/frequency_estimator.hpp): the frequency of a sinusoid without
+// ripple, the analytic bias of a constant part, a constant's zero, and refusals.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "coxswain/filter/frequency_estimator.hpp"
+
+using namespace coxswain;
+
+namespace {
+
+constexpr double kH = 0.1;
+
+/// Feeds B + A sin(w t + phase) for T seconds; the largest |estimate / w - 1| over its last
+/// `tail` seconds and the last estimate.
+struct Fed {
+  double worst = 0.0, last = 0.0;
+};
+Fed feed(FrequencyEstimator& e, double B, double A, double w, double phase, double T, double tail,
+         double expected) {
+  Fed f;
+  const long n = std::lround(T / kH);
+  for (long k = 0; k < n; ++k) {
+    const double t = k * kH;
+    e.advance(B + A * std::sin(w * t + phase), kH);
+    if (t >= T - tail) f.worst = std::max(f.worst, std::abs(e.frequency() / expected - 1.0));
+  }
+  f.last = e.frequency();
+  return f;
+}
+
+}  // namespace
+
+TEST(FrequencyEstimator, SinusoidsFrequencyWithoutRipple) {
+  // -p p'' = w^2 p^2 at every instant: over the last 500 s of 2000 the estimate stays within
+  // 1.5 % of w at any amplitude and phase (measured 1.05 % at 0.01 rad/s, 0.34 % above: the
+  // input held over each 0.1 s step is half a step ahead of the low pass's smooth equivalent),
+  // with windows far shorter than the period (45 s against 126-628 s). The same windows on
+  // E[p'^2] / E[p^2] ripple over three times as much at 0.01 and 0.05 rad/s (4.8 % at 0.05).
+  for (const double w : {0.01, 0.05, 0.2})
+    for (const double phase : {0.0, 1.0}) {
+      FrequencyEstimator e(15.0, 45.0);
+      const Fed f = feed(e, 0.0, 2.0, w, phase, 2000.0, 500.0, w);
+      EXPECT_LT(f.worst, 0.015) << w << " " << phase;
+      // the rate-based ratio on the same low pass and windows
+      SecondOrderLowPass p(15.0);
+      const double a = 1.0 - std::exp(-kH / 45.0);
+      double e0[2] = {}, e1[2] = {}, worst = 0.0;
+      for (long k = 0; k < 20000; ++k) {
+        p.advance(2.0 * std::sin(w * k * kH + phase), kH);
+        e0[0] += a * (p.value() * p.value() - e0[0]);
+        e1[0] += a * (p.rate() * p.rate() - e1[0]);
+        e0[1] += a * (e0[0] - e0[1]);
+        e1[1] += a * (e1[0] - e1[1]);
+        if (k >= 15000) worst = std::max(worst, std::abs(std::sqrt(e1[1] / e0[1]) / w - 1.0));
+      }
+      if (w < 0.1) {
+        EXPECT_GT(worst, 3.0 * f.worst) << w;
+      }
+    }
+}
+
+TEST(FrequencyEstimator, AConstantPartLowersItAsTheMeanSquareSays) {
+  // B + A sin: the low pass (15 s) passes the sinusoid with the gain 1 / (1 + (w tau)^2) and B
+  // whole; the estimate is w sqrt(a^2 / 2 / (B^2 + a^2 / 2)), a the sinusoid's amplitude after
+  // the low pass (the B a sin cross term, which the windows do not fully average out, within
+  // 5 %: measured 2.8 %).
+  const double w = 0.05, tau = 15.0, A = 2.0, B = 1.0;
+  const double a = A / (1.0 + w * w * tau * tau);
+  const double expected = w * std::sqrt(a * a / 2.0 / (B * B + a * a / 2.0));
+  FrequencyEstimator e(tau, 45.0);
+  const Fed f = feed(e, B, A, w, 0.3, 3000.0, 1000.0, expected);
+  EXPECT_LT(f.worst, 0.05);
+  EXPECT_LT(f.last, 0.8 * w);
+}
+
+TEST(FrequencyEstimator, AConstantHasNone) {
+  FrequencyEstimator e(15.0, 45.0);
+  EXPECT_EQ(e.frequency(), 0.0);  // nothing averaged yet
+  for (int k = 0; k < 1000; ++k) e.advance(3.0, kH);
+  EXPECT_EQ(e.frequency(), 0.0);  // at rest on its input from the first call: p'' = 0
+  EXPECT_EQ(e.state().power[1] > 0.0, true);
+}
+
+TEST(FrequencyEstimator, RefusesTimesThatAreNotPositive) {
+  EXPECT_THROW(FrequencyEstimator(0.0, 45.0), std::invalid_argument);
+  EXPECT_THROW(FrequencyEstimator(15.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(FrequencyEstimator(15.0, NAN), std::invalid_argument);
+  EXPECT_THROW(FrequencyEstimator(INFINITY, 45.0), std::invalid_argument);
+}
