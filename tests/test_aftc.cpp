@@ -52,6 +52,8 @@ bool all_finite(const AftcState& s) {
                       s.zeta_u,
                       s.side_force_filter.y1,
                       s.side_force_filter.y2,
+                      s.side_force_frequency.level.y1,
+                      s.side_force_frequency.level.y2,
                       s.side_force_frequency.prefilter.y1,
                       s.side_force_frequency.prefilter.y2,
                       s.side_force_frequency.power[0],
@@ -75,6 +77,9 @@ bool same(const AftcState& a, const AftcState& b) {
          a.side_force_filter.y1 == b.side_force_filter.y1 &&
          a.side_force_filter.y2 == b.side_force_filter.y2 &&
          a.side_force_filter.started == b.side_force_filter.started &&
+         a.side_force_frequency.level.y1 == b.side_force_frequency.level.y1 &&
+         a.side_force_frequency.level.y2 == b.side_force_frequency.level.y2 &&
+         a.side_force_frequency.level.started == b.side_force_frequency.level.started &&
          a.side_force_frequency.prefilter.y1 == b.side_force_frequency.prefilter.y1 &&
          a.side_force_frequency.prefilter.y2 == b.side_force_frequency.prefilter.y2 &&
          a.side_force_frequency.prefilter.started == b.side_force_frequency.prefilter.started &&
@@ -676,6 +681,31 @@ TEST(AftcController, FaultKeepsTheSideForceFilterAndTheProducedForce) {
   }
   c.update(Measurement{0.3, 1.2, 10.0, 0.2, 0.9, 0.05, 0.01});
   EXPECT_FALSE(c.fault());
+}
+
+TEST(AftcController, ResetOfAUsedRobustControllerIsAFreshOne) {
+  // Every robust state (side-force filter, its frequency estimate and level, the actuator lag)
+  // goes back to its start on reset(): a used controller then runs as a fresh one, bit for bit.
+  AftcParams p;  // robust
+  p.sideslip_compensation = "model";
+  p.side_force_filter_time = 2.0;
+  p.side_force_frequency_time = 50.0;
+  p.actuator_lag = 0.1;
+  AftcController used(context(), p), fresh(context(), p);
+  const Measurement m0{0.0, 1.0, 10.0, 0.2, 0.9, 0.05, 0.01};
+  used.reset(m0);
+  for (int k = 0; k < 50; ++k)
+    used.update(Measurement{k * kH, 1.0 + k * kH, 10.0 - 0.01 * k, 0.2, 0.9, 0.05, 0.01});
+  ASSERT_NE(used.state().side_force_frequency.power[1], 0.0);
+  used.reset(m0);
+  fresh.reset(m0);
+  EXPECT_TRUE(same(used.state(), fresh.state()));
+  for (int k = 0; k < 50; ++k) {
+    const Measurement m{k * kH, 1.0 + k * kH, 10.0 - 0.02 * k, 0.2, 0.9, 0.05, 0.01};
+    const Wrench a = used.update(m), b = fresh.update(m);
+    ASSERT_EQ(a.tau_u, b.tau_u);
+    ASSERT_EQ(a.tau_r, b.tau_r);
+  }
 }
 
 TEST(AftcController, AblationsSwitchTheirParts) {

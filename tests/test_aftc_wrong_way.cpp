@@ -310,27 +310,28 @@ TEST(WrongWayCourse, SideForceFilterRuleIsTheHeadingLoopsNaturalFrequency) {
 
 namespace {
 
-/// The full CyberShip II on its line at u_d under a sway force of 0.01 N at omega (the paper's
-/// strong one on this hull's scale, eq. 95), from rest on the path, with `keys` in the AFTC
-/// section and the plant's deviation `dev` on every axis.
-RunArtifacts sway_force_run(double u_d, double omega, const std::string& keys, double dev = 0.1) {
+/// The full CyberShip II on its line at u_d under the sway force `sway` (a disturbance axis's
+/// YAML), from rest on the path, with `keys` in the AFTC section and the plant's deviation `dev`
+/// on every axis, for 1500 s.
+RunArtifacts sway_run(double u_d, const std::string& sway, const std::string& keys, double dev) {
   const std::string d = std::to_string(dev), u = std::to_string(u_d);
   return run_scenario(
       load_scenario_text("duration: 1500\npath: {type: straight}\n"
                          "vessel: {preset: cybership2, deviation: {k_u: " +
                              d + ", k_v: " + d + ", k_r: " + d +
-                             "}}\n"
-                             "environment: {disturbance: {v: {terms: [{amplitude: 0.01, omega: " +
-                             std::to_string(omega) +
-                             "}]}}}\n"
-                             "initial_state: {x: 0, y: 0, psi_deg: 0, u: " +
-                             u +
-                             "}\n"
-                             "controller: {type: aftc, u_d: " +
-                             u + ", aftc: {" + keys +
+                             "}}\nenvironment: {disturbance: {v: {" + sway +
+                             "}}}\ninitial_state: {x: 0, y: 0, psi_deg: 0, u: " + u +
+                             "}\ncontroller: {type: aftc, u_d: " + u + ", aftc: {" + keys +
                              "}}\noutput: {record_every: 100, lyapunov: false}\n",
                          "cs2-sway-force"),
       "aftc");
+}
+
+/// The same under a sway force of 0.01 N at omega (the paper's strong one on this hull's scale,
+/// eq. 95).
+RunArtifacts sway_force_run(double u_d, double omega, const std::string& keys, double dev = 0.1) {
+  return sway_run(u_d, "terms: [{amplitude: 0.01, omega: " + std::to_string(omega) + "}]", keys,
+                  dev);
 }
 
 /// Under sway_force_run(u_d, omega): the tail's RMS(y_e) with `keys` below `factor` times that
@@ -376,9 +377,11 @@ TEST(WrongWayCourse, SideForceShapingAnswersASwayForceAboveTheZero) {
   // At 0.15 m/s (z = 0.022 rad/s) a sway force at 0.05 rad/s, above the zero, where the heading
   // that cancels it is 0.40 of the static compensation with a lead of 66 degrees: unshaped the
   // compensation (gain 1, the filter's lag) leaves 0.128 m of RMS(y_e) in the tail, shaped
-  // 0.021 m (measured); at 0.01 rad/s, below the zero, 0.195 against 0.317 m. The inputs vary no
-  // more. The estimate of the side force's frequency ends within 10 % of the force's own.
-  expect_smaller_error(0.15, 0.01, "", "side_force_frequency_time: 0", 0.7, 0.25);
+  // 0.023 m (measured); at 0.01 rad/s, below the zero, 0.235 against 0.317 m (0.196 without the
+  // level, which passes 35 % of a tone this slow: "SideForceShapingKeepsASteadyForceUnderATone"
+  // is what it is for). The inputs vary no more. The estimate of the side force's frequency ends
+  // within 10 % of the force's own.
+  expect_smaller_error(0.15, 0.01, "", "side_force_frequency_time: 0", 0.8, 0.25);
   expect_smaller_error(0.15, 0.05, "", "side_force_frequency_time: 0", 0.25, 0.05);
   const Scenario s = load_scenario_text(
       "duration: 1500\npath: {type: straight}\n"
@@ -391,6 +394,51 @@ TEST(WrongWayCourse, SideForceShapingAnswersASwayForceAboveTheZero) {
   const FrequencyEstimatorState& f = c.last_step().state.side_force_frequency;
   ASSERT_GT(f.power[1], 0.0);
   EXPECT_NEAR(std::sqrt(f.curvature[1] / f.power[1]), 0.05, 0.005);
+}
+
+TEST(WrongWayCourse, SideForceShapingKeepsASteadyForceUnderATone) {
+  // A steady sway force with a tone on it (0.01 N and 0.01 N at 0.05 rad/s, 0.15 m/s): the level
+  // takes the steady part out of the estimate and compensates it whole; shaped as one signal
+  // (the first version) the tail's RMS(y_e) was 0.175 m, with the filter alone 0.120 m, with the
+  // level 0.037 m (measured).
+  const std::string sway = "constant: 0.01, terms: [{amplitude: 0.01, omega: 0.05}]";
+  const auto run = [&](const std::string& keys) { return sway_run(0.15, sway, keys, 0.1); };
+  const RunArtifacts shaped = run(""), plain = run("side_force_frequency_time: 0");
+  ASSERT_EQ(shaped.result.status, RunStatus::ok);
+  ASSERT_EQ(plain.result.status, RunStatus::ok);
+  EXPECT_LT(shaped.result.metrics.rms_ye_tail, 0.5 * plain.result.metrics.rms_ye_tail);
+  EXPECT_LT(shaped.result.metrics.rms_ye_tail, 0.05);
+}
+
+TEST(WrongWayCourse, SideForceTakenIsTheLevelAndTheShapedRest) {
+  // With the shaping on, the side force the compensation takes in an update is, of the states at
+  // its start, m + T_beta m' + shaped_side_force(y1 - m, y1' - m', w), m the estimator's level
+  // (1 / (T_m s + 1)^2, T_m = 3 T_w), w its estimate, with the controller's own constants.
+  const Scenario s = load_scenario_text(
+      "duration: 300\npath: {type: straight}\nvessel: {preset: cybership2}\n"
+      "environment: {disturbance: {v: {constant: 0.005, terms: [{amplitude: 0.01, omega: "
+      "0.05}]}}}\ninitial_state: {x: 0, y: 0, psi_deg: 0, u: 0.3}\n"
+      "controller: {type: aftc, u_d: 0.3}\n",
+      "cs2-shaped-side-force");
+  const ControllerContext ctx = controller_context(s);
+  AftcController c(ctx, s.controller.aftc);
+  const AftcParams& p = c.params();
+  ASSERT_GT(p.side_force_frequency_time, 0.0);
+  ASSERT_EQ(simulate(s.loop, s.truth, s.initial, c, nullptr).status, RunStatus::ok);
+  const AftcStep& st = c.last_step();
+  const SecondOrderLowPassState& f = st.state.side_force_filter;
+  const FrequencyEstimatorState& e = st.state.side_force_frequency;
+  const double tau = p.side_force_filter_time, T = p.sideslip_filter_time;
+  const double T_m = 3.0 * p.side_force_frequency_time;
+  const double y1 = f.y1, y1_rate = (f.y2 - f.y1) / tau;
+  const double m = e.level.y1, m_rate = (e.level.y2 - e.level.y1) / T_m;
+  const double w2 = std::max(0.0, e.curvature[1]) / e.power[1];
+  EXPECT_GT(w2, 0.0);
+  const SideForceShaping shaping =
+      side_force_shaping(course_response(ctx.nominal, ctx.nominal_terms, 0.3).zero, tau, T);
+  EXPECT_NEAR(st.side_force,
+              m + T * m_rate + shaped_side_force(y1 - m, y1_rate - m_rate, w2, shaping), 1e-15);
+  EXPECT_GT(std::abs(m), 1e-4);  // the level holds the steady part
 }
 
 TEST(WrongWayCourse, SideForceTakenIsTheFiltersValuePlusTheSideslipFiltersLead) {

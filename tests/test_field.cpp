@@ -580,12 +580,13 @@ TEST(FieldRun, AftcWithTheScenarioDefaultsSucceedsOnTheWholeReducedBattery) {
     const auto& at = c.at;
     cs2_strong +=
         r.spec.vessels[at[std::size_t(FieldAxis::vessel)]].preset == "cybership2" &&
-        r.spec.disturbances[at[std::size_t(FieldAxis::disturbance)]].preset == "paper-strong";
+        r.spec.disturbances[at[std::size_t(FieldAxis::disturbance)]].preset == "paper-strong" &&
+        r.spec.speed_factors[at[std::size_t(FieldAxis::speed)]] == 0.5;
     std::string failures;
     for (const auto& f : run.failures) failures += " " + f;
     EXPECT_TRUE(run.success()) << "case " << run.case_index << " fails:" << failures << "; rerun: "
                                << field_rerun_command(r.spec, run.case_index, "aftc");
   }
   EXPECT_GE(feasible, 60u);
-  EXPECT_GT(cs2_strong, 0u);  // the hard cases are in the reduced battery
+  EXPECT_GT(cs2_strong, 0u);  // the hard cases (0.5x, above the zero) are in the reduced battery
 }

@@ -1,5 +1,6 @@
 // FrequencyEstimator (filter/frequency_estimator.hpp): the frequency of a sinusoid without
-// ripple, the analytic bias of a constant part, a constant's zero, and refusals.
+// ripple, a constant part removed by the level (and its bias without it), a constant's zero, and
+// refusals.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -38,11 +39,12 @@ TEST(FrequencyEstimator, SinusoidsFrequencyWithoutRipple) {
   // -p p'' = w^2 p^2 at every instant: over the last 500 s of 2000 the estimate stays within
   // 1.5 % of w at any amplitude and phase (measured 1.05 % at 0.01 rad/s, 0.34 % above: the
   // input held over each 0.1 s step is half a step ahead of the low pass's smooth equivalent),
-  // with windows far shorter than the period (45 s against 126-628 s). The same windows on
+  // with windows far shorter than the period (45 s against 31-628 s). The level takes part of
+  // the tone, a sinusoid of the same frequency, and changes nothing. The same windows on
   // E[p'^2] / E[p^2] ripple over three times as much at 0.01 and 0.05 rad/s (4.8 % at 0.05).
   for (const double w : {0.01, 0.05, 0.2})
     for (const double phase : {0.0, 1.0}) {
-      FrequencyEstimator e(15.0, 45.0);
+      FrequencyEstimator e(15.0, 45.0, 135.0);
       const Fed f = feed(e, 0.0, 2.0, w, phase, 2000.0, 500.0, w);
       EXPECT_LT(f.worst, 0.015) << w << " " << phase;
       // the rate-based ratio on the same low pass and windows
@@ -63,31 +65,44 @@ TEST(FrequencyEstimator, SinusoidsFrequencyWithoutRipple) {
     }
 }
 
-TEST(FrequencyEstimator, AConstantPartLowersItAsTheMeanSquareSays) {
-  // B + A sin: the low pass (15 s) passes the sinusoid with the gain 1 / (1 + (w tau)^2) and B
-  // whole; the estimate is w sqrt(a^2 / 2 / (B^2 + a^2 / 2)), a the sinusoid's amplitude after
-  // the low pass (the B a sin cross term, which the windows do not fully average out, within
-  // 5 %: measured 2.8 %).
-  const double w = 0.05, tau = 15.0, A = 2.0, B = 1.0;
+TEST(FrequencyEstimator, TheLevelTakesAConstantPartOut) {
+  // B + A sin: the level (1 / (135 s + 1)^2) settles on B, the tone leaking into it by
+  // 1 / (1 + (w T_m)^2) = 2.1 % of A at 0.05 rad/s, and the estimate is w within 1.5 % once it
+  // has (measured over the last 1000 s of 3000).
+  const double w = 0.05, A = 2.0, B = 1.0;
+  FrequencyEstimator e(15.0, 45.0, 135.0);
+  const Fed f = feed(e, B, A, w, 0.3, 3000.0, 1000.0, w);
+  EXPECT_LT(f.worst, 0.015);
+  EXPECT_NEAR(e.level(), B, 1.1 * A / (1.0 + w * w * 135.0 * 135.0));
+}
+
+TEST(FrequencyEstimator, WithoutTheLevelAConstantPartLowersItAsTheMeanSquareSays) {
+  // With a level far slower than the run (1e9 s: it stays on the first input, B + A sin(0.3)),
+  // B + A sin is estimated as w sqrt(a^2 / 2 / (B'^2 + a^2 / 2)), B' = B - that first input, a
+  // the tone's amplitude after the 15 s low pass: why the level is there (the B a sin cross term,
+  // which the windows do not fully average out, within 5 %: measured 2.8 % for B' = B).
+  const double w = 0.05, tau = 15.0, A = 2.0, B = 1.0, B0 = B - (B + A * std::sin(0.3));
   const double a = A / (1.0 + w * w * tau * tau);
-  const double expected = w * std::sqrt(a * a / 2.0 / (B * B + a * a / 2.0));
-  FrequencyEstimator e(tau, 45.0);
+  const double expected = w * std::sqrt(a * a / 2.0 / (B0 * B0 + a * a / 2.0));
+  FrequencyEstimator e(tau, 45.0, 1e9);
   const Fed f = feed(e, B, A, w, 0.3, 3000.0, 1000.0, expected);
   EXPECT_LT(f.worst, 0.05);
-  EXPECT_LT(f.last, 0.8 * w);
+  EXPECT_LT(f.last, 0.9 * w);
 }
 
 TEST(FrequencyEstimator, AConstantHasNone) {
-  FrequencyEstimator e(15.0, 45.0);
+  FrequencyEstimator e(15.0, 45.0, 135.0);
   EXPECT_EQ(e.frequency(), 0.0);  // nothing averaged yet
   for (int k = 0; k < 1000; ++k) e.advance(3.0, kH);
-  EXPECT_EQ(e.frequency(), 0.0);  // at rest on its input from the first call: p'' = 0
-  EXPECT_EQ(e.state().power[1] > 0.0, true);
+  EXPECT_EQ(e.frequency(), 0.0);  // the level on it from the first call, nothing left over
+  EXPECT_EQ(e.level(), 3.0);
+  EXPECT_EQ(e.level_rate(), 0.0);
 }
 
 TEST(FrequencyEstimator, RefusesTimesThatAreNotPositive) {
-  EXPECT_THROW(FrequencyEstimator(0.0, 45.0), std::invalid_argument);
-  EXPECT_THROW(FrequencyEstimator(15.0, 0.0), std::invalid_argument);
-  EXPECT_THROW(FrequencyEstimator(15.0, NAN), std::invalid_argument);
-  EXPECT_THROW(FrequencyEstimator(INFINITY, 45.0), std::invalid_argument);
+  EXPECT_THROW(FrequencyEstimator(0.0, 45.0, 135.0), std::invalid_argument);
+  EXPECT_THROW(FrequencyEstimator(15.0, 0.0, 135.0), std::invalid_argument);
+  EXPECT_THROW(FrequencyEstimator(15.0, NAN, 135.0), std::invalid_argument);
+  EXPECT_THROW(FrequencyEstimator(INFINITY, 45.0, 135.0), std::invalid_argument);
+  EXPECT_THROW(FrequencyEstimator(15.0, 45.0, -1.0), std::invalid_argument);
 }

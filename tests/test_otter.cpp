@@ -260,15 +260,15 @@ TEST(OtterClosedLoop, LosPidFollowsALineSeeingOnlyTheHorizontalPlane) {
 }
 
 TEST(OtterClosedLoop, StartIsAnEquilibriumAfloatInItsTrim) {
-  // At rest and cruising the start state is at rest in every degree of freedom but the forward
-  // run, with the shafts holding it: nu' = 0 and z' = 0 under its own shaft speeds. The payload
-  // sinks the hull 3.8-4.2 cm and trims it bow up (theta < 0); astern the waterline is kept.
+  // Ahead, at rest (+0 and -0 alike) and astern the start state is at rest in every degree of
+  // freedom but the run, with the shafts holding it: nu' = 0 and z' = 0 under its own shaft
+  // speeds. The payload sinks the hull 3.6-5.0 cm and trims it bow down (theta < 0).
   const OtterModel m = make_otter_model(OtterParams{});
-  for (const double u : {0.0, 0.75, 1.5, 3.0}) {
+  for (const double u : {0.0, -0.0, 0.75, 1.5, 3.0, -0.5}) {
     const OtterState s = otter_start_state(m, VesselState{1.0, 2.0, 7.0, u, 0.0, 0.0});
     EXPECT_EQ(s.nu[0], u);
     EXPECT_NEAR(s.eta[5], 7.0 - 2.0 * kPi, 1e-15);
-    EXPECT_GT(s.eta[2], 0.03) << u;
+    EXPECT_GT(s.eta[2], 0.035) << u;
     EXPECT_LT(s.eta[4], -0.02) << u;
     EXPECT_EQ(s.n[0], s.n[1]);
     OtterState ds;
@@ -277,9 +277,23 @@ TEST(OtterClosedLoop, StartIsAnEquilibriumAfloatInItsTrim) {
     EXPECT_NEAR(ds.eta[2], 0.0, 1e-9) << u;
     EXPECT_NEAR(ds.n[0], 0.0, 1e-9) << u;
   }
-  const OtterState astern = otter_start_state(m, VesselState{0.0, 0.0, 0.0, -0.5, 0.0, 0.0});
-  EXPECT_EQ(astern.eta[2], 0.0);
-  EXPECT_NEAR(astern.n[0] * std::abs(astern.n[0]) * m.k_neg * 2.0, -m.D[0] * 0.5, 1e-9);
+  // Upright at the waterline, the shafts at D11 u: asked for (`start: waterline`, PVS's start),
+  // beyond the top speed (about 3.2 m/s: no thrust holds the run), and without a payload (its
+  // trim is the waterline itself).
+  OtterParams pvs;
+  pvs.start = "waterline";
+  OtterParams empty;
+  empty.payload_mass = 0.0;
+  for (const auto& [model, u] : {std::pair{make_otter_model(pvs), 1.5},
+                                 std::pair{m, 3.3}, std::pair{make_otter_model(empty), 1.5}}) {
+    const OtterState s = otter_start_state(model, VesselState{0.0, 0.0, 0.0, u, 0.0, 0.0});
+    EXPECT_NEAR(s.eta[2], 0.0, 1e-12) << u;
+    EXPECT_NEAR(s.eta[4], 0.0, 1e-12) << u;
+    const double thrust = std::min(model.k_pos * s.n[0] * s.n[0], model.k_pos * model.n_max *
+                                                                      model.n_max);
+    EXPECT_NEAR(2.0 * thrust, std::min(model.D[0] * u, 2.0 * model.k_pos * model.n_max *
+                                                          model.n_max), 1e-6) << u;
+  }
 }
 
 TEST(OtterClosedLoop, CruisingStartOnTheLineDoesNotBob) {

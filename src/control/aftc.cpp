@@ -11,6 +11,10 @@
 namespace coxswain {
 namespace {
 
+// Side-force shaping: the level the tone rides on averaged over this many frequency windows
+// (docs/equations.md, "Side-force shaping").
+constexpr double kLevelTimes = 3.0;
+
 AftcParams validated(AftcParams p) {
   validate(p);
   return p;
@@ -28,6 +32,7 @@ bool finite(const AftcState& s) {
          finite(s.fcdo.p_v) && finite(s.fcdo.p_r) && finite(s.Theta_r_hat) &&
          finite(s.Theta_u_hat) && finite(s.zeta_r) && finite(s.zeta_u) &&
          finite(s.side_force_filter.y1) && finite(s.side_force_filter.y2) &&
+         finite(s.side_force_frequency.level.y1) && finite(s.side_force_frequency.level.y2) &&
          finite(s.side_force_frequency.prefilter.y1) &&
          finite(s.side_force_frequency.prefilter.y2) && finite(s.side_force_frequency.power[0]) &&
          finite(s.side_force_frequency.power[1]) && finite(s.side_force_frequency.curvature[0]) &&
@@ -122,10 +127,11 @@ AftcController::AftcController(ControllerContext ctx, AftcParams params)
     // estimator's low pass at 3 z (the heading loop's own motion, several times faster, kept out
     // of the estimate; a sinusoid's frequency is that of any linear filter's output).
     const double tau = params_.side_force_filter_time;
-    shaping_ = {course_response(ctx_.nominal, ctx_.nominal_terms, ctx_.u_d).zero, tau,
-                params_.sideslip_filter_time, 1.0 / tau};
-    const double prefilter = shaping_.zero > 0.0 ? 1.0 / (3.0 * shaping_.zero) : tau;
-    side_force_frequency_.emplace(prefilter, params_.side_force_frequency_time);
+    const double zero = course_response(ctx_.nominal, ctx_.nominal_terms, ctx_.u_d).zero;
+    shaping_ = side_force_shaping(zero, tau, params_.sideslip_filter_time);
+    const double prefilter = zero > 0.0 ? 1.0 / (3.0 * zero) : tau;
+    side_force_frequency_.emplace(prefilter, params_.side_force_frequency_time,
+                                  kLevelTimes * params_.side_force_frequency_time);
   }
   los_ = params_.guidance_law == "los";
   if (!los_ && params_.guidance_law != "ialos")
@@ -178,15 +184,22 @@ void AftcController::front_end(const Measurement& m, AftcStep& st, bool observe_
   // Robust, side-force filter: y1 + T_beta y1' of 1 / (tau s + 1)^2, whose T_beta y1' cancels the
   // sideslip filter 1 / (T_beta s + 1) that the compensation goes through next (ialos.cpp), to
   // first order in the side force: it reaches psi_d through 1 / (tau s + 1)^2 alone. Before the
-  // filter's first step (the first update) the estimate itself, as if at rest on it.
-  // Robust, side-force shaping: for the frequency estimated in the filtered side force
-  // (side_force_shaping.hpp; docs/equations.md, "Side-force shaping").
+  // filter's first step (the first update) the estimate itself, as if at rest on it. With the
+  // side-force shaping the part of y1 above its level is shaped for the frequency estimated in it
+  // instead (side_force_shaping.hpp; docs/equations.md, "Side-force shaping").
   if (side_force_filtered_ && observe_side_force && side_force_filter_.state().started) {
     const double y1 = side_force_filter_.value(), y1_rate = side_force_filter_.rate();
-    st.side_force =
-        side_force_frequency_
-            ? shaped_side_force(y1, y1_rate, side_force_frequency_->frequency(), shaping_)
-            : y1 + params_.sideslip_filter_time * y1_rate;
+    const double T_beta = params_.sideslip_filter_time;
+    if (side_force_frequency_) {
+      // The level m (a steady force) compensated as it is, the rest shaped for its frequency.
+      const FrequencyEstimator& e = *side_force_frequency_;
+      const double m_level = e.level(), m_rate = e.level_rate();
+      st.side_force =
+          shaped_side_force(y1 - m_level, y1_rate - m_rate, e.frequency_squared(), shaping_) +
+          m_level + T_beta * m_rate;
+    } else {
+      st.side_force = y1 + T_beta * y1_rate;
+    }
   }
   const IalosOutput& g = st.guidance = ialos_.evaluate(m, st.side_force);
 

@@ -10,7 +10,8 @@
 namespace coxswain {
 namespace {
 
-constexpr int kUnknowns = 8;  // v, w, z, phi, theta, omega, tau_u, tau_r
+constexpr int kUnknowns = 8;           // v, w, z, phi, theta, omega, tau_u, tau_r
+constexpr double kMaxTrimAngle = 0.2;  // rad: the largest heel or trim a start is put in
 
 /// The state of a steady turn from the unknowns (surge u given).
 OtterState turn_state(double u, const double x[kUnknowns]) {
@@ -117,7 +118,8 @@ OtterSteadyState otter_steady_state(const OtterModel& m, double u, double kappa)
   }
   if (!(fn < 1e-9)) return out;
   out.state = turn_state(u, x);
-  if (!(std::abs(std::atan2(x[0], u)) < kSteadyTurnMaxSideslip)) return out;
+  // the sideslip against the direction of travel (astern too; +0 and -0 alike)
+  if (!(std::atan2(std::abs(x[0]), std::abs(u)) < kSteadyTurnMaxSideslip)) return out;
   out.exists = true;
   out.tau_u = x[6];
   out.tau_r = x[7];
@@ -140,8 +142,16 @@ SteadyTurn otter_steady_turn(const OtterModel& m, double u, double kappa) {
 }
 
 OtterState otter_start_state(const OtterModel& m, const VesselState& s) {
-  const OtterSteadyState trim = otter_steady_state(m, std::max(s.u, 0.0), 0.0);
-  const bool trimmed = trim.exists && s.u >= 0.0;
+  // The trim is taken where it is one: the thrust that holds it achievable, the hull in the water
+  // (z > 0: the payload sinks it) and its heel and trim small; else the waterline (Newton may
+  // find an unphysical root far above the top speed: the hull lifted, 0.27 rad bow up at 6 m/s).
+  const TwinThrusters t = otter_thrusters(m);
+  const OtterSteadyState trim =
+      m.params.start == "trim" ? otter_steady_state(m, s.u, 0.0) : OtterSteadyState{};
+  const bool trimmed = trim.exists && trim.tau_u >= 2.0 * t.thrust_min() &&
+                       trim.tau_u <= 2.0 * t.thrust_max() && trim.state.eta[2] > 0.0 &&
+                       std::abs(trim.state.eta[3]) < kMaxTrimAngle &&
+                       std::abs(trim.state.eta[4]) < kMaxTrimAngle;
   OtterState o = trimmed ? trim.state : OtterState{};
   o.eta[0] = s.x;
   o.eta[1] = s.y;
@@ -149,7 +159,7 @@ OtterState otter_start_state(const OtterModel& m, const VesselState& s) {
   o.nu[0] = s.u;
   o.nu[1] = s.v;
   o.nu[5] = s.r;
-  allocate_twin(otter_thrusters(m), {trimmed ? trim.tau_u : m.D[0] * s.u, 0.0}, o.n);
+  allocate_twin(t, {trimmed ? trim.tau_u : m.D[0] * s.u, 0.0}, o.n);
   return o;
 }
 

@@ -109,18 +109,22 @@ def test_initial_state_floats_in_its_trim_with_the_shafts_holding_the_run():
     assert o.psi == pytest.approx(7.0 - 2 * math.pi, abs=1e-15)
     assert o.n1 == o.n2
     k_pos = 0.02216 / 2
-    for u in (0.0, 1.5):
+    for u in (0.0, 1.5, -0.5):
         o = vessel.initial_state(coxswain.VesselState(u=u))
-        assert o.z > 0.03 and o.theta < -0.02  # sunk and trimmed by the payload
+        assert o.z > 0.03 and o.theta < -0.02  # sunk and trimmed (bow down) by the payload
         # An equilibrium: under the thrust of its own shaft speeds nothing but x changes.
         thrust = sum((k_pos if n >= 0 else 0.006445) * n * abs(n) for n in (o.n1, o.n2))
         rates = vessel.derivative(o, (thrust, 0.0))
         assert max(abs(x) for x in (*rates.eta[1:], *rates.nu)) < 1e-9
-    # Astern: upright at the waterline, D11 u = T1 + T2 (D11 = 24.4 g / 6 knots).
-    o = vessel.initial_state(coxswain.VesselState(u=-0.5))
+    # As PVS starts (vessel.otter.start: waterline): upright at the waterline, D11 u = T1 + T2
+    # (D11 = 24.4 g / 6 knots).
+    pvs = coxswain.Vessel.from_scenario(
+        coxswain.load("paper/straight-weak",
+                      set={"vessel": "{preset: otter, otter: {start: waterline}}"}))
+    o = pvs.initial_state(coxswain.VesselState(u=1.5))
     assert (o.z, o.theta) == (0, 0)
     d11 = 24.4 * 9.81 / (6 * 0.5144)
-    assert 2 * 0.006445 * o.n1 * abs(o.n1) == pytest.approx(-d11 * 0.5, rel=1e-12)
+    assert 2 * k_pos * o.n1 * abs(o.n1) == pytest.approx(d11 * 1.5, rel=1e-12)
 
 
 def test_three_dof_and_six_dof_calls_do_not_mix():

@@ -5,40 +5,51 @@
 // amplitude and phase, -p p'' = w^2 p^2 at every instant, so the ratio is w^2 exactly, without
 // ripple whatever the window (the ratio E[p'^2] / E[p^2] ripples at 2 w unless the window is many
 // periods long). A constant part B adds B^2 to E[p^2] alone: for B + A sin the estimate is
-// w sqrt(A^2 / 2 / (B^2 + A^2 / 2)), below w. Robust AFTC's side-force shaping
-// (docs/equations.md, "Side-force shaping").
+// w sqrt(A^2 / 2 / (B^2 + A^2 / 2)), below w; hence the level: the input through a critically
+// damped low pass 1 / (T_m s + 1)^2, subtracted before the low pass above, so that a tone riding
+// on a slowly varying level (a steady force and a periodic one) is estimated on its own (second
+// order: a tone of frequency w leaks into the level by 1 / (1 + (w T_m)^2), not 1 / |1 + j w T_m|).
+// Robust AFTC's side-force shaping (docs/equations.md, "Side-force shaping").
 #include "coxswain/filter/second_order_low_pass.hpp"
 
 namespace coxswain {
 
 struct FrequencyEstimatorState {
-  SecondOrderLowPassState prefilter;  // p and its first stage
+  SecondOrderLowPassState level;      // the input's slow average, removed before the low pass
+  SecondOrderLowPassState prefilter;  // p (of the input less the level) and its first stage
   double power[2] = {};               // E[p^2], two cascaded exponential averages
   double curvature[2] = {};           // E[-p p''], the same
 };
 
 class FrequencyEstimator {
  public:
-  /// Throws std::invalid_argument unless both times are finite numbers > 0 (s): the low pass's
-  /// time constant and that of each of the two cascaded averages.
-  FrequencyEstimator(double prefilter_time, double averaging_time);
+  /// Throws std::invalid_argument unless the times are finite numbers > 0 (s): the low pass's
+  /// time constant, that of each of the two cascaded averages, and the level's.
+  FrequencyEstimator(double prefilter_time, double averaging_time, double level_time);
 
-  /// The estimate (rad/s): sqrt(max(0, E[-p p'']) / E[p^2]), 0 while E[p^2] is 0.
+  /// The estimate (rad/s): sqrt(max(0, E[-p p'']) / E[p^2]), 0 while E[p^2] is 0; and its
+  /// square, without the root.
   double frequency() const;
-  /// The first call puts the low pass at rest on `input`; every later one steps the low pass and
-  /// the averages by h with `input` held over the step.
+  double frequency_squared() const;
+  /// The level m (input unit) and its rate (input unit per s).
+  double level() const { return level_.value(); }
+  double level_rate() const { return level_.rate(); }
+  /// The first call puts the level on `input` and the low pass at rest; every later one steps
+  /// the low pass, the averages and the level by h with `input` held over the step.
   void advance(double input, double h);
 
   const FrequencyEstimatorState& state() const { return s_; }
   void set_state(const FrequencyEstimatorState& s) {
     s_ = s;
     prefilter_.set_state(s.prefilter);
+    level_.set_state(s.level);
   }
 
  private:
-  SecondOrderLowPass prefilter_;
+  SecondOrderLowPass prefilter_, level_;
   double averaging_time_;
   double h_ = 0.0, a_ = 0.0;  // the step and 1 - exp(-h / averaging_time) (fixed in a run)
+  double inv_tau2_ = 0.0;     // 1 / tau^2 of the low pass
   FrequencyEstimatorState s_;
 };
 

@@ -8,6 +8,7 @@
 // the two simulators apply
 // them (their comments name the chapters); docs/vessels.md says where this code differs.
 #include <limits>
+#include <string>
 
 #include "coxswain/core/params.hpp"
 #include "coxswain/vessel/thrusters.hpp"
@@ -24,6 +25,9 @@ struct OtterParams {
   double propeller_time_constant = 0.1;  // s, n' = (n_c - n) / T_n
   // rad/s^2, bound on |n'|; none unless given (PVS and MSS have none)
   double propeller_rate_limit = std::numeric_limits<double>::infinity();
+  // How a run starts: "trim" (afloat in the straight run's trim, otter_start_state()) or
+  // "waterline" (upright at z = 0 with the shafts at D11 u, as PVS starts its simulations)
+  std::string start = "trim";
 };
 
 template <class V>
@@ -39,6 +43,10 @@ void visit_params(V& v, OtterParams& p) {
   v.number(
       "propeller_rate_limit", p.propeller_rate_limit, Range::positive().or_unlimited(), "rad/s^2",
       "bound on the shaft acceleration abs(dn/dt) (1 rad/s^2 = 9.549 rpm/s); leave out for none");
+  v.choice("start", p.start, {"trim", "waterline"},
+           "how a run starts: afloat in the trim of the straight run at the initial speed, the "
+           "shafts holding it; or upright at the waterline with the shafts at D11 u, as PVS "
+           "starts (the hull then settles into its trim)");
 }
 
 /// What the derivative needs, computed once from OtterParams (make_otter_model()).

@@ -31,10 +31,12 @@ OtterSteadyState otter_steady_state(const OtterModel& m, double u, double kappa)
 
 /// The 6-DOF state a run starts from for the horizontal state `s` (coxswain run, the Python
 /// Vessel.initial_state): x, y, psi (wrapped), u, v, r as given, the heave, heel and trim (and
-/// w, p, q) of the straight run at surge speed u (at rest: the draft and trim under the payload),
-/// and the shafts at the speeds whose thrusts hold that run (its tau_u, no yaw moment), so that a
-/// start is not a drop into the water. Astern (u < 0) or where the trim is not found: upright at
-/// the waterline with the shafts at D11 u.
+/// the body velocities w, p, q) of the straight run at surge speed u, ahead or astern (at rest:
+/// the draft and trim under the payload), and the shafts at the speeds whose thrusts hold that
+/// run (its tau_u, no yaw moment), so that a start is not a drop into the water. Upright at the
+/// waterline with the shafts at D11 u instead with `start: waterline` (as PVS starts), and where
+/// the trim is not one to start in: not found, its thrust beyond the propellers', the hull out of
+/// the water (z <= 0) or heeled or trimmed by 0.2 rad or more.
 OtterState otter_start_state(const OtterModel& m, const VesselState& s);
 
 }  // namespace coxswain
