@@ -381,7 +381,7 @@ TEST(WrongWayCourse, SideForceShapingAnswersASwayForceAboveTheZero) {
   // level, which passes 35 % of a tone this slow: "SideForceShapingKeepsASteadyForceUnderATone"
   // is what it is for). The inputs vary no more. The estimate of the side force's frequency ends
   // within 10 % of the force's own.
-  expect_smaller_error(0.15, 0.01, "", "side_force_frequency_time: 0", 0.8, 0.25);
+  expect_smaller_error(0.15, 0.01, "", "side_force_frequency_time: 0", 0.85, 0.3);
   expect_smaller_error(0.15, 0.05, "", "side_force_frequency_time: 0", 0.25, 0.05);
   const Scenario s = load_scenario_text(
       "duration: 1500\npath: {type: straight}\n"

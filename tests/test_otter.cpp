@@ -284,16 +284,27 @@ TEST(OtterClosedLoop, StartIsAnEquilibriumAfloatInItsTrim) {
   pvs.start = "waterline";
   OtterParams empty;
   empty.payload_mass = 0.0;
-  for (const auto& [model, u] : {std::pair{make_otter_model(pvs), 1.5},
-                                 std::pair{m, 3.3}, std::pair{make_otter_model(empty), 1.5}}) {
+  for (const auto& [model, u] : {std::pair{make_otter_model(pvs), 1.5}, std::pair{m, 3.3},
+                                 std::pair{make_otter_model(empty), 1.5}}) {
     const OtterState s = otter_start_state(model, VesselState{0.0, 0.0, 0.0, u, 0.0, 0.0});
     EXPECT_NEAR(s.eta[2], 0.0, 1e-12) << u;
     EXPECT_NEAR(s.eta[4], 0.0, 1e-12) << u;
-    const double thrust = std::min(model.k_pos * s.n[0] * s.n[0], model.k_pos * model.n_max *
-                                                                      model.n_max);
-    EXPECT_NEAR(2.0 * thrust, std::min(model.D[0] * u, 2.0 * model.k_pos * model.n_max *
-                                                          model.n_max), 1e-6) << u;
-  }
+    const double thrust =
+        std::min(model.k_pos * s.n[0] * s.n[0], model.k_pos * model.n_max * model.n_max);
+    EXPECT_NEAR(2.0 * thrust,
+                std::min(model.D[0] * u, 2.0 * model.k_pos * model.n_max * model.n_max), 1e-6)
+        << u;
+  }  // A trim too steep to start in: 45 kg at 1 m forward trims the hull past 0.2 rad bow down,
+  // an equilibrium Newton finds, which the start does not take.
+  OtterParams bow_heavy;
+  bow_heavy.payload_mass = 45.0;
+  bow_heavy.payload_x = 1.0;
+  const OtterModel heavy = make_otter_model(bow_heavy);
+  const OtterSteadyState steep = otter_steady_state(heavy, 0.0, 0.0);
+  ASSERT_TRUE(steep.exists);
+  EXPECT_LT(steep.state.eta[4], -0.2);
+  EXPECT_GT(steep.tau_u, 2.0 * otter_thrusters(heavy).thrust_min());  // the angle rejects it
+  EXPECT_EQ(otter_start_state(heavy, VesselState{}).eta[4], 0.0);
 }
 
 TEST(OtterClosedLoop, CruisingStartOnTheLineDoesNotBob) {

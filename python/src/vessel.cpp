@@ -197,8 +197,12 @@ void bind_vessel(py::module_& m) {
           },
           py::arg("state"),
           "The Otter's OtterState for a horizontal VesselState as coxswain.run starts it: "
-          "afloat in the heave and trim of the straight run at its surge speed (at rest: the "
-          "draft under the payload), psi wrapped, the shafts at the speeds that hold that run.")
+          "afloat in the heave and trim of the straight run at its surge speed, ahead or astern "
+          "(at "
+          "rest: the draft under the payload), psi wrapped, the shafts at the speeds that hold "
+          "that run; upright at the waterline with the shafts at D11 u instead with the vessel's "
+          "otter.start: waterline, or where that trim is not one to start in (beyond the "
+          "propellers' thrust, out of the water, heeled or trimmed by 0.2 rad or more).")
       .def(
           "derivative",
           [](const Vessel& v, const VesselState& s, std::pair<double, double> tau,

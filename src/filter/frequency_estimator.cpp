@@ -34,7 +34,8 @@ void FrequencyEstimator::advance(double input, double h) {
       const double tau = prefilter_.time_constant();
       inv_tau2_ = 1.0 / (tau * tau);
     }
-    // p'' of 1 / (tau s + 1)^2 at the states now: (input - 2 y2 + y1) / tau^2.
+    // p'' of 1 / (tau s + 1)^2 at the states now: (its input, the centred one, - 2 y2 + y1) /
+    // tau^2.
     const double p_ddot = (centred - 2.0 * p.y2 + p.y1) * inv_tau2_;
     s_.power[0] += a_ * (p.y1 * p.y1 - s_.power[0]);
     s_.curvature[0] += a_ * (-p.y1 * p_ddot - s_.curvature[0]);

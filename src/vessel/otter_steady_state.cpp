@@ -143,13 +143,14 @@ SteadyTurn otter_steady_turn(const OtterModel& m, double u, double kappa) {
 
 OtterState otter_start_state(const OtterModel& m, const VesselState& s) {
   // The trim is taken where it is one: the thrust that holds it achievable, the hull in the water
-  // (z > 0: the payload sinks it) and its heel and trim small; else the waterline (Newton may
-  // find an unphysical root far above the top speed: the hull lifted, 0.27 rad bow up at 6 m/s).
+  // (z > -draft: the keel below the surface; z is measured from the rest draft of the hull
+  // without payload) and its heel and trim small; else the waterline (Newton may find an
+  // unphysical root far above the top speed: the hull lifted, 0.27 rad bow up at 6 m/s).
   const TwinThrusters t = otter_thrusters(m);
   const OtterSteadyState trim =
       m.params.start == "trim" ? otter_steady_state(m, s.u, 0.0) : OtterSteadyState{};
   const bool trimmed = trim.exists && trim.tau_u >= 2.0 * t.thrust_min() &&
-                       trim.tau_u <= 2.0 * t.thrust_max() && trim.state.eta[2] > 0.0 &&
+                       trim.tau_u <= 2.0 * t.thrust_max() && trim.state.eta[2] > -m.draft &&
                        std::abs(trim.state.eta[3]) < kMaxTrimAngle &&
                        std::abs(trim.state.eta[4]) < kMaxTrimAngle;
   OtterState o = trimmed ? trim.state : OtterState{};

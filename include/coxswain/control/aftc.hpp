@@ -209,7 +209,8 @@ void visit_params(V& v, AftcParams& p) {
            "sqrt((heading_cross_weight + k_r k_psi) / m33) the heading loop's natural frequency, "
            "else 0; 0 = the side force straight into the sideslip filter");
   v.number("side_force_frequency_time", p.side_force_frequency_time, nonneg_a, "s",
-           "robust, with side_force_filter_time > 0: the filtered side force is shaped for the "
+           "robust, with side_force_filter_time > 0: the filtered side force, less its level (a "
+           "second-order average over 3 times this, compensated whole), is shaped for the "
            "frequency estimated in it (gain and lead of the course's right-half-plane zero z at "
            "that frequency, the filters' lags taken back there), the estimate averaged over two "
            "cascaded windows of this time constant; auto = 1 / z where the course has such a "

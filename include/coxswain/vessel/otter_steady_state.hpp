@@ -36,7 +36,8 @@ OtterSteadyState otter_steady_state(const OtterModel& m, double u, double kappa)
 /// run (its tau_u, no yaw moment), so that a start is not a drop into the water. Upright at the
 /// waterline with the shafts at D11 u instead with `start: waterline` (as PVS starts), and where
 /// the trim is not one to start in: not found, its thrust beyond the propellers', the hull out of
-/// the water (z <= 0) or heeled or trimmed by 0.2 rad or more.
+/// the water (z <= -draft, z from the rest draft without payload) or heeled or trimmed by
+/// 0.2 rad or more.
 OtterState otter_start_state(const OtterModel& m, const VesselState& s);
 
 }  // namespace coxswain
