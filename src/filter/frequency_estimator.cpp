@@ -13,9 +13,18 @@ FrequencyEstimator::FrequencyEstimator(double prefilter_time, double averaging_t
     throw std::invalid_argument("the frequency estimator needs a finite averaging time > 0");
 }
 
+void FrequencyEstimator::set_state(const FrequencyEstimatorState& s) {
+  level_.set_state(s.level);
+  prefilter_.set_state(s.prefilter);
+  for (int i = 0; i < 2; ++i) {
+    power_[i] = s.power[i];
+    curvature_[i] = s.curvature[i];
+  }
+}
+
 double FrequencyEstimator::frequency_squared() const {
-  if (!(s_.power[1] > 0.0)) return 0.0;
-  return std::max(0.0, s_.curvature[1]) / s_.power[1];
+  if (!(power_[1] > 0.0)) return 0.0;
+  return std::max(0.0, curvature_[1]) / power_[1];
 }
 
 double FrequencyEstimator::frequency() const {
@@ -37,15 +46,13 @@ void FrequencyEstimator::advance(double input, double h) {
     // p'' of 1 / (tau s + 1)^2 at the states now: (its input, the centred one, - 2 y2 + y1) /
     // tau^2.
     const double p_ddot = (centred - 2.0 * p.y2 + p.y1) * inv_tau2_;
-    s_.power[0] += a_ * (p.y1 * p.y1 - s_.power[0]);
-    s_.curvature[0] += a_ * (-p.y1 * p_ddot - s_.curvature[0]);
-    s_.power[1] += a_ * (s_.power[0] - s_.power[1]);
-    s_.curvature[1] += a_ * (s_.curvature[0] - s_.curvature[1]);
+    power_[0] += a_ * (p.y1 * p.y1 - power_[0]);
+    curvature_[0] += a_ * (-p.y1 * p_ddot - curvature_[0]);
+    power_[1] += a_ * (power_[0] - power_[1]);
+    curvature_[1] += a_ * (curvature_[0] - curvature_[1]);
   }
   prefilter_.advance(centred, h);
-  s_.prefilter = prefilter_.state();
   if (started) level_.advance(input, h);
-  s_.level = level_.state();
 }
 
 }  // namespace coxswain

@@ -147,10 +147,11 @@ OtterState otter_start_state(const OtterModel& m, const VesselState& s) {
   // without payload) and its heel and trim small; else the waterline (Newton may find an
   // unphysical root far above the top speed: the hull lifted, 0.27 rad bow up at 6 m/s).
   const TwinThrusters t = otter_thrusters(m);
+  const ActuatorLimits box = t.bounding_box();  // tau_u in [2 T_min, 2 T_max]
   const OtterSteadyState trim =
       m.params.start == "trim" ? otter_steady_state(m, s.u, 0.0) : OtterSteadyState{};
-  const bool trimmed = trim.exists && trim.tau_u >= 2.0 * t.thrust_min() &&
-                       trim.tau_u <= 2.0 * t.thrust_max() && trim.state.eta[2] > -m.draft &&
+  const bool trimmed = trim.exists && trim.tau_u >= box.tau_u_min && trim.tau_u <= box.tau_u_max &&
+                       trim.state.eta[2] > -m.draft &&
                        std::abs(trim.state.eta[3]) < kMaxTrimAngle &&
                        std::abs(trim.state.eta[4]) < kMaxTrimAngle;
   OtterState o = trimmed ? trim.state : OtterState{};

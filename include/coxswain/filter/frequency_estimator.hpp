@@ -38,19 +38,19 @@ class FrequencyEstimator {
   /// the low pass, the averages and the level by h with `input` held over the step.
   void advance(double input, double h);
 
-  const FrequencyEstimatorState& state() const { return s_; }
-  void set_state(const FrequencyEstimatorState& s) {
-    s_ = s;
-    prefilter_.set_state(s.prefilter);
-    level_.set_state(s.level);
+  /// All states, gathered (the low passes hold their own; only the averages live here).
+  FrequencyEstimatorState state() const {
+    return {
+        level_.state(), prefilter_.state(), {power_[0], power_[1]}, {curvature_[0], curvature_[1]}};
   }
+  void set_state(const FrequencyEstimatorState& s);
 
  private:
   SecondOrderLowPass prefilter_, level_;
   double averaging_time_;
   double h_ = 0.0, a_ = 0.0;  // the step and 1 - exp(-h / averaging_time) (fixed in a run)
   double inv_tau2_ = 0.0;     // 1 / tau^2 of the low pass
-  FrequencyEstimatorState s_;
+  double power_[2] = {}, curvature_[2] = {};  // FrequencyEstimatorState's averages
 };
 
 }  // namespace coxswain
