@@ -11,6 +11,9 @@
 
 #include "coxswain/core/math.hpp"
 #include "coxswain/sim/closed_loop.hpp"
+#include "coxswain/vessel/otter.hpp"
+#include "coxswain/vessel/otter_steady_state.hpp"
+#include "coxswain/vessel/thrusters.hpp"
 #include "scripted_controllers.hpp"
 
 using namespace coxswain;
@@ -110,3 +113,38 @@ INSTANTIATE_TEST_SUITE_P(Presets, ClosedLoopEulerPreset,
                            std::replace(n.begin(), n.end(), '-', '_');
                            return n;
                          });
+
+// The Otter's plant takes the disturbance from the same phasors (ClosedLoop::disturbance_sample):
+// its closed loop, zero control, every substep count, equals otter_rk4_step() fed the disturbance
+// evaluated exactly at each step's start, middle and end, to the phasors' rounding (they are
+// recomputed exactly every 256 periods: 1,000 periods here). The disturbance moves the hull by
+// metres in the 10 s, so a sample taken at the wrong time or in the wrong order would show.
+TEST(ClosedLoopIntegration, OtterTakesTheDisturbanceAtEachStepsStartMiddleAndEnd) {
+  PlantTruth truth;
+  truth.otter = make_otter_model({});
+  truth.disturbance = *find_disturbance_preset("paper-strong");
+  const VesselState s0{0.0, 0.0, 0.3, 1.0, 0.0, 0.0};
+  constexpr double T = 10.0;
+  const long periods = std::lround(T / kH);
+  const TwinThrusters thrusters = otter_thrusters(*truth.otter);
+  for (int n : {1, 3}) {
+    SCOPED_TRACE(testing::Message() << n << " substeps");
+    OtterState exact = otter_start_state(*truth.otter, s0), undisturbed = exact;
+    double n_cmd[2];
+    allocate_twin(thrusters, Wrench{}, n_cmd);  // zero control
+    const double dt = kH / n;
+    for (long k = 0; k < periods; ++k)
+      for (int i = 0; i < n; ++i) {
+        const double ts = k * kH + i * dt;
+        const BodyForce b[3] = {truth.disturbance(ts), truth.disturbance(ts + 0.5 * dt),
+                                truth.disturbance(ts + dt)};
+        exact = otter_rk4_step(*truth.otter, exact, n_cmd, {}, dt, b);
+        undisturbed = otter_rk4_step(*truth.otter, undisturbed, n_cmd, {}, dt);
+        if (i == n - 1) exact.eta[5] = wrap_to_pi(exact.eta[5]);
+      }
+    const RunResult loop = run_zero_control(truth, s0, T, IntegratorMethod::rk4, n);
+    ASSERT_EQ(loop.status, RunStatus::ok);
+    EXPECT_LT(state_error(loop.final_state, horizontal(exact)), 1e-9);
+    EXPECT_GT(state_error(horizontal(exact), horizontal(undisturbed)), 0.1);
+  }
+}

@@ -1,6 +1,7 @@
 #include "coxswain/control/annc.hpp"
 
 #include <cmath>
+#include <cstring>
 
 #include "coxswain/core/math.hpp"
 
@@ -23,23 +24,54 @@ AnncController::NetworkPass AnncController::network_pass(const State& x, double 
                                                          double h, State& next) {
   const AnncParams& p = params_;
   NetworkPass out;
-  for (std::size_t i = 0; i < AnncRbfBasis::kNodes; ++i) {  // the sums, in node order
+  // One pass over the nodes, two to an instruction (GCC/Clang vector types): the sums W^T S and
+  // |W|^2 in four partial sums each (node i into lane i mod 4; the last node, 124, added to the
+  // totals), added pairwise at the end, the same terms as one running sum in another order
+  // (results differ from it by rounding only) as independent chains, not one chain of 125
+  // dependent additions; and the forward-Euler steps (A12)-(A13),
+  // W + h (gamma S z - sigma W) = (1 - h sigma) W + (h gamma z) S.
+  using Pair = double __attribute__((vector_size(16)));
+  const auto load = [](const double* a) {
+    Pair v;
+    std::memcpy(&v, a, sizeof v);
+    return v;
+  };
+  const auto store = [](double* a, Pair v) { std::memcpy(a, &v, sizeof v); };
+  const double keep_u = 1.0 - h * p.sigma_u, keep_r = 1.0 - h * p.sigma_r;
+  const double drive_u = h * p.gamma_u * z_u, drive_r = h * p.gamma_r * z2;
+  constexpr std::size_t kNodes = AnncRbfBasis::kNodes;
+  Pair su[2] = {}, sr[2] = {}, nu[2] = {}, nr[2] = {};
+  std::size_t i = 0;
+  for (; i + 4 <= kNodes; i += 4)
+    for (std::size_t l = 0; l < 2; ++l) {
+      const std::size_t k = i + 2 * l;
+      const Pair wu = load(&x.W_u[k]), wr = load(&x.W_r[k]), si = load(&s_[k]);
+      su[l] += wu * si;
+      sr[l] += wr * si;
+      nu[l] += wu * wu;
+      nr[l] += wr * wr;
+      store(&next.W_u[k], keep_u * wu + drive_u * si);  // (A12)
+      store(&next.W_r[k], keep_r * wr + drive_r * si);  // (A13)
+    }
+  const auto total = [](const Pair* a) { return (a[0][0] + a[0][1]) + (a[1][0] + a[1][1]); };
+  out.u = total(su);
+  out.r = total(sr);
+  out.norm2_u = total(nu);
+  out.norm2_r = total(nr);
+  for (; i < kNodes; ++i) {
     const double wu = x.W_u[i], wr = x.W_r[i], si = s_[i];
     out.u += wu * si;
     out.r += wr * si;
     out.norm2_u += wu * wu;
     out.norm2_r += wr * wr;
-  }
-  // The steps, with no sum in the loop (the compiler packs two nodes per instruction).
-  for (std::size_t i = 0; i < AnncRbfBasis::kNodes; ++i) {
-    next.W_u[i] = x.W_u[i] + h * (p.gamma_u * s_[i] * z_u - p.sigma_u * x.W_u[i]);  // (A12)
-    next.W_r[i] = x.W_r[i] + h * (p.gamma_r * s_[i] * z2 - p.sigma_r * x.W_r[i]);   // (A13)
+    next.W_u[i] = keep_u * wu + drive_u * si;  // (A12)
+    next.W_r[i] = keep_r * wr + drive_r * si;  // (A13)
   }
   // Every stepped weight is finite when this bound is: the weights held are (a step is kept only
   // then), 0 <= S <= 1 (exp(-x^2) products of evaluate(); a NaN S makes nn and so the command
   // NaN, which the guard in update() catches), gamma, sigma >= 0 and h sigma <= 1 (validated), so
-  // |W + h (gamma S z - sigma W)| <= |W| (1 - h sigma) + h gamma |z| <= norm(W) + h gamma |z|;
-  // gamma |z| and sigma norm(W) bounded too, since both are formed before the factor h.
+  // |(1 - h sigma) W + h gamma z S| <= |W| (1 - h sigma) + h gamma |z| <= norm(W) + h gamma |z|;
+  // gamma |z| and sigma norm(W) bounded too.
   // Conservative: it also refuses steps that a test per weight would keep, but only where these
   // pass 1e300 or the norm overflows (weights beyond 1e154), far outside any envelope
   // (docs/reliability.md).
@@ -183,7 +215,7 @@ Wrench AnncController::update(const Measurement& m) {
 
   // RBF networks (A9)-(A13): nn = W^T S(X) at X = (u, v, r) from the current weights, their
   // norms (signals) and the weights' forward-Euler step into the other state buffer, made current
-  // below only if all is finite. The sums run in node order: the same numbers as one loop each.
+  // below only if all is finite. (network_pass(): the sums in four partial sums).
   basis_.evaluate(m.u, m.v, m.r, s_);
   State& next = states_[current_ ^ 1];
   const NetworkPass nn = p.use_nn ? network_pass(x, z_u, z2, h, next) : frozen_network(x, next);

@@ -285,14 +285,8 @@ bool ClosedLoop::step() {
     phasors_.reset(truth_.disturbance, t, cfg_.control_period / cfg_.substeps);
     d_next_ = phasors_.now();
   }
-  auto disturbance = [this](int kind) {
-    if (kind == 0) return d_next_;
-    phasors_.step_half();
-    const BodyForce d = phasors_.now();
-    if (kind == 2) d_next_ = d;
-    return d;
-  };
-  if (truth_.otter) return step_otter(cmd, t);
+  auto disturbance = [this](int kind) { return disturbance_sample(kind); };
+  if (truth_.otter) return step_otter();
   VesselState next = integrate_plant_with(truth_, cfg_.integrator, cfg_.substeps, s, applied,
                                           cfg_.control_period, disturbance, current_.now());
   next.psi = wrap_to_pi(next.psi);
@@ -313,13 +307,22 @@ bool ClosedLoop::advance(const VesselState& next, const char* why) {
   return true;
 }
 
-bool ClosedLoop::step_otter(const Wrench&, double t) {
+BodyForce ClosedLoop::disturbance_sample(int kind) {
+  if (kind == 0) return d_next_;
+  phasors_.step_half();
+  const BodyForce d = phasors_.now();
+  if (kind == 2) d_next_ = d;
+  return d;
+}
+
+bool ClosedLoop::step_otter() {
   const double dt = cfg_.control_period / cfg_.substeps;
+  BodyForce b[3] = {disturbance_sample(0), {}, {}};  // a step's start, middle and end
   for (int i = 0; i < cfg_.substeps; ++i) {
-    const double ts = t + i * dt;
-    const BodyForce b[3] = {truth_.disturbance(ts), truth_.disturbance(ts + 0.5 * dt),
-                            truth_.disturbance(ts + dt)};
+    b[1] = disturbance_sample(1);
+    b[2] = disturbance_sample(2);
     otter_ = otter_rk4_step(*truth_.otter, otter_, n_cmd_, current_.now(), dt, b);
+    b[0] = b[2];
   }
   otter_.eta[5] = wrap_to_pi(otter_.eta[5]);
   VesselState next = horizontal(otter_);

@@ -141,7 +141,10 @@ class ClosedLoop {
   std::size_t otter_column_;
   CurrentProcess current_;  // the truth's current, one value per period
   std::size_t current_column_;
-  bool step_otter(const Wrench& cmd, double t);
+  // The disturbance from the phasors in the order integrate_plant_with() asks for it: kind 0 the
+  // period's start (once), then per step kind 1 (its middle) and 2 (its end).
+  BodyForce disturbance_sample(int kind);
+  bool step_otter();
   /// Takes `next` as the state, or ends the run as diverged for the reason `why` (non-null).
   bool advance(const VesselState& next, const char* why);
   long k_ = 0, n_ = 0;
