@@ -139,8 +139,7 @@ TEST(ManeuveringModel, DiagonalSpecialCaseIsEq4BitForBit) {
       const ModelDeviation dev{kd(rng), kd(rng), kd(rng)};
       const double c = std::cos(s.psi), sn = std::sin(s.psi);
       const VesselState a = state_derivative_cs(p, dev, s, c, sn, tau, d);
-      const VesselState b =
-          maneuvering_derivative_cs(p, ManeuveringTerms{}, dev, s, c, sn, tau, d, false);
+      const VesselState b = maneuvering_derivative_cs(p, ManeuveringTerms{}, dev, s, c, sn, tau, d);
       EXPECT_TRUE(same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.psi, b.psi));
       EXPECT_TRUE(same_bits(a.u, b.u) && same_bits(a.v, b.v) && same_bits(a.r, b.r));
       const NominalAccel fa = nominal_accel(p, s.u, s.v, s.r);

@@ -120,6 +120,7 @@ AftcController::AftcController(ControllerContext ctx, AftcParams params)
   beta_guard_ = switch_on(params_.beta_windup_guard);
   model_sideslip_ = params_.sideslip_compensation == "model" && params_.use_fcdo;
   side_force_filtered_ = model_sideslip_ && params_.side_force_filter_time > 0.0;
+  nominal_extra_ = ctx_.nominal_terms.extra_damping();
   if (params_.actuator_lag > 0.0 && params_.use_fcdo)
     lag_factor_ = 1.0 - std::exp(-h / params_.actuator_lag);
   if (side_force_filtered_ && params_.side_force_frequency_time > 0.0) {
@@ -139,12 +140,10 @@ AftcController::AftcController(ControllerContext ctx, AftcParams params)
   declare_signals({"psi_dc", "beta_hat", "d_u_hat", "d_v_hat", "d_r_hat", "Theta_u_hat",
                    "Theta_r_hat", "zeta_u", "zeta_r", "r_d", "psi_tilde", "r_tilde", "u_tilde",
                    "vartheta_c", "delta"});
-  state_ = collect();
-  last_.state = state_;
+  collect(steps_[current_].state);
 }
 
-AftcState AftcController::collect() const {
-  AftcState s;
+void AftcController::collect(AftcState& s) const {
   s.guidance = ialos_.state();
   s.td3 = td3_.state();
   s.td2 = td2_.state();
@@ -158,7 +157,6 @@ AftcState AftcController::collect() const {
   s.side_force_filter = side_force_filter_.state();
   if (side_force_frequency_) s.side_force_frequency = side_force_frequency_->state();
   s.produced = produced_;
-  return s;
 }
 
 void AftcController::restore(const AftcState& s) {
@@ -233,10 +231,10 @@ double AftcController::external_side_force(const Measurement& m, const FcdoEstim
   const VesselParams& M = ctx_.nominal;
   const ManeuveringTerms& t = ctx_.nominal_terms;
   const NominalAccel diag = nominal_accel(M, m.u, m.v, m.r);
-  const double n_v = sway_numerator(M, t, m.u, m.v, m.r);
+  const double n_v = sway_numerator(M, t, m.u, m.v, m.r, nominal_extra_);
   // The yaw moment acting: the applied one, or with the actuator lag the one produced by now.
   const double tau_r =
-      lag_factor_ > 0.0 ? produced_.tau_r : last_.command.tau_r + last_.delta_tau.tau_r;
+      lag_factor_ > 0.0 ? produced_.tau_r : last_step().command.tau_r + last_step().delta_tau.tau_r;
   const double r_dot = diag.f_r + (tau_r + e.d_hat.r) / M.m33;
   return e.d_hat.v - (n_v - M.m22 * diag.f_v) + t.m23 * r_dot;
 }
@@ -270,9 +268,8 @@ void AftcController::reset(const Measurement& m) {
   const BodyForce hold = fcdo_.coriolis_damping(m0.u, m0.v, m0.r);
   produced_ = ctx_.achievable(Wrench{hold.u, hold.r});
   settled_time_ = 0.0;
-  state_ = collect();
-  last_ = AftcStep{};
-  last_.state = state_;
+  steps_[current_] = AftcStep{};
+  collect(steps_[current_].state);
   guidance_ = {st.guidance.theta,
                st.guidance.x_e,
                st.guidance.y_e,
@@ -287,8 +284,10 @@ Wrench AftcController::update(const Measurement& m) {
   const VesselParams& M = ctx_.nominal;
   const AftcParams& p = params_;
 
-  AftcStep st;
-  st.state = state_;
+  // Written in the other buffer, which becomes last_step() only if the whole update is finite.
+  AftcStep& st = steps_[current_ ^ 1];
+  st = AftcStep{};
+  collect(st.state);
   front_end(m, st);
   const IalosOutput& g = st.guidance;
   const BodyForce& d_hat = st.fcdo.d_hat;
@@ -390,14 +389,13 @@ Wrench AftcController::update(const Measurement& m) {
   // Law los: IALOS with beta_hat frozen at 0 (docs/guidance.md, "AFTC").
   ialos_.advance(g, h, los_ || (beta_guard_ && (guarded || settled_time_ < p.beta_settle_time)));
 
-  const AftcState next = collect();
-  if (!finite(next) || !std::isfinite(tau_uc) || !std::isfinite(tau_rc)) {
-    restore(state_);  // an absurd (finite) measurement overflowed: keep the last good states
+  collect(next_);
+  if (!finite(next_) || !std::isfinite(tau_uc) || !std::isfinite(tau_rc)) {
+    restore(st.state);  // an absurd (finite) measurement overflowed: keep the last good states
     fault_ = true;
     return safe_command();
   }
-  state_ = next;
-  last_ = st;
+  current_ ^= 1;
 
   guidance_ = {g.theta, g.x_e, g.y_e, g.psi_d, speed_.leg_at(g.theta), st.u_d};
   double* sig = signals();

@@ -22,6 +22,7 @@ Ialos::Ialos(Path path, IalosParams p) : path_(std::move(path)), p_(p) {
   if (!(p_.sideslip_preview_time >= 0.0) || !std::isfinite(p_.sideslip_preview_time))
     throw std::invalid_argument("sideslip_preview_time must be a finite number >= 0");
   tan_beta_max_ = std::tan(p_.beta_max > 0.0 ? p_.beta_max : 1.0);
+  sway_extra_ = p_.sway_terms.extra_damping();
 }
 
 void Ialos::reset(double theta0, double beta_hat0, double psi_reference) {
@@ -54,7 +55,7 @@ IalosOutput Ialos::evaluate(const Measurement& m, double side_force) const {
       const double v_max = u * tan_beta_max_;
       o.steady_sway = s_.steady_sway;
       const double v = steady_turn_sway_near(p_.sway_params, p_.sway_terms, u, kappa, v_max,
-                                             side_force, o.steady_sway);
+                                             side_force, o.steady_sway, sway_extra_);
       o.beta_m_raw = u > 0.0 ? std::atan(v / u) : 0.0;
     } else {
       const double bm = std::atan(m.v / u);

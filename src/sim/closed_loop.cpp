@@ -142,6 +142,14 @@ ClosedLoop::ClosedLoop(const LoopConfig& cfg, const PlantTruth& truth, const Ves
   controller_.reset(sensors_.start(state_));
 }
 
+inline BodyForce ClosedLoop::disturbance_sample(int kind) {
+  if (kind == 0) return d_next_;
+  phasors_.step_half();
+  const BodyForce d = phasors_.now();
+  if (kind == 2) d_next_ = d;
+  return d;
+}
+
 bool ClosedLoop::step() {
   if (done_) return false;
   const VesselState& s = state_;
@@ -305,14 +313,6 @@ bool ClosedLoop::advance(const VesselState& next, const char* why) {
   current_.advance();  // the current of the next period
   ++k_;
   return true;
-}
-
-BodyForce ClosedLoop::disturbance_sample(int kind) {
-  if (kind == 0) return d_next_;
-  phasors_.step_half();
-  const BodyForce d = phasors_.now();
-  if (kind == 2) d_next_ = d;
-  return d;
 }
 
 bool ClosedLoop::step_otter() {

@@ -102,8 +102,8 @@ namespace {
 /// root of g(v) = n_v / m22 (the m23 terms of f_v and f_r cancel) with the side force besides.
 struct HeldTurnBalance {
   HeldTurnBalance(const VesselParams& p_, const ManeuveringTerms& t_, double u_, double kappa_,
-                  double side_force_)
-      : p(p_), t(t_), u(u_), kappa(kappa_), side_force(side_force_), extra(t_.extra_damping()) {}
+                  double side_force_, bool extra_)
+      : p(p_), t(t_), u(u_), kappa(kappa_), side_force(side_force_), extra(extra_) {}
   double operator()(double v) const {
     return sway_numerator(p, t, u, v, kappa * std::sqrt(u * u + v * v), extra) + side_force;
   }
@@ -113,11 +113,8 @@ struct HeldTurnBalance {
   bool extra;  // t.extra_damping(), tested once
 };
 
-}  // namespace
-
-double steady_turn_sway(const VesselParams& p, const ManeuveringTerms& t, double u, double kappa,
-                        double v_max, double side_force, int iterations) {
-  const HeldTurnBalance g{p, t, u, kappa, side_force};
+/// steady_turn_sway()'s search on the balance g.
+double held_turn_root(const HeldTurnBalance& g, double v_max, int iterations) {
   const double g0 = g(0.0);
   if (g0 == 0.0 || !std::isfinite(g0) || !(v_max > 0.0) || !std::isfinite(v_max)) return 0.0;
   const double side = g0 > 0.0 ? v_max : -v_max;  // g falls with v: the root lies where g0 points
@@ -142,9 +139,23 @@ double steady_turn_sway(const VesselParams& p, const ManeuveringTerms& t, double
   return b;
 }
 
+}  // namespace
+
+double steady_turn_sway(const VesselParams& p, const ManeuveringTerms& t, double u, double kappa,
+                        double v_max, double side_force, int iterations) {
+  return held_turn_root(HeldTurnBalance{p, t, u, kappa, side_force, t.extra_damping()}, v_max,
+                        iterations);
+}
+
 double steady_turn_sway_near(const VesselParams& p, const ManeuveringTerms& t, double u,
                              double kappa, double v_max, double side_force, SwayGuess& guess) {
-  const HeldTurnBalance g{p, t, u, kappa, side_force};
+  return steady_turn_sway_near(p, t, u, kappa, v_max, side_force, guess, t.extra_damping());
+}
+
+double steady_turn_sway_near(const VesselParams& p, const ManeuveringTerms& t, double u,
+                             double kappa, double v_max, double side_force, SwayGuess& guess,
+                             bool extra) {
+  const HeldTurnBalance g{p, t, u, kappa, side_force, extra};
   const double tolerance = 1e-10 * v_max;
   if (std::isfinite(guess.v) && std::abs(guess.v) <= v_max && v_max > 0.0) {
     double a = guess.v, ga = g(a), slope = guess.slope;
@@ -175,7 +186,7 @@ double steady_turn_sway_near(const VesselParams& p, const ManeuveringTerms& t, d
       b = a - ga / slope;
     }
   }
-  const double v = steady_turn_sway(p, t, u, kappa, v_max, side_force);
+  const double v = held_turn_root(g, v_max, 30);  // steady_turn_sway()'s default iterations
   guess = {v, 0.0};
   return v;
 }

@@ -335,9 +335,13 @@ class AftcController final : public Controller {
   Wrench update(const Measurement& m) override;
 
   /// The states now: what the next update starts from.
-  const AftcState& state() const { return state_; }
+  AftcState state() const {
+    AftcState s;
+    collect(s);
+    return s;
+  }
   /// The last update: its starting states and intermediate quantities.
-  const AftcStep& last_step() const { return last_; }
+  const AftcStep& last_step() const { return steps_[current_]; }
   const AftcParams& params() const { return params_; }
 
   /// Indices into signal_values(), in declaration order (CSV column names in docs/equations.md).
@@ -364,14 +368,14 @@ class AftcController final : public Controller {
   enum class BetaSource { estimate, measured };
   enum class Differentiator { td, first_order };
 
-  AftcState collect() const;
+  void collect(AftcState& s) const;  // every state into s
   void restore(const AftcState& s);
   /// Guidance, FCDO estimate, psi_tilde, delta, vartheta of measurement m (no side effect).
   /// observe_side_force: the model sideslip takes the FCDO's side force (false at reset, before
   /// the observer has started).
   void front_end(const Measurement& m, AftcStep& st, bool observe_side_force = true) const;
   /// The external sway force the FCDO's estimate implies (model sideslip only, else 0); reads
-  /// the last update's applied yaw moment (last_), which reset() clears.
+  /// the last update's applied yaw moment (last_step()), which reset() clears.
   double external_side_force(const Measurement& m, const FcdoEstimate& e) const;
 
   AftcParams params_;
@@ -391,12 +395,16 @@ class AftcController final : public Controller {
   bool side_force_filtered_ = false;      // side_force_filter_time > 0 with the model sideslip
   std::optional<FrequencyEstimator> side_force_frequency_;  // robust, side-force shaping, if on
   SideForceShaping shaping_;                                // its constants
-  double lag_factor_ = 0.0;  // robust, actuator lag: 1 - exp(-h / actuator_lag), 0 when off
-  Wrench produced_;          // its state (AftcState::produced)
+  double lag_factor_ = 0.0;     // robust, actuator lag: 1 - exp(-h / actuator_lag), 0 when off
+  bool nominal_extra_ = false;  // ctx_.nominal_terms.extra_damping(), tested once
+  Wrench produced_;             // its state (AftcState::produced)
   SingleParameterEstimator theta_r_, theta_u_;
   FiniteTimeAuxiliary zeta_r_, zeta_u_;
-  AftcState state_;
-  AftcStep last_;
+  // The last update (last_step()) and the one being written; an update becomes the last only
+  // if it is finite (no copy a period).
+  AftcStep steps_[2];
+  int current_ = 0;
+  AftcState next_;      // the states an update leaves, gathered for its finiteness check
   SpeedProfile speed_;  // u_d along the path (constant off waypoint paths)
 };
 

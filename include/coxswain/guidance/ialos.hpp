@@ -96,6 +96,7 @@ class Ialos {
   IalosState s_;
   double filter_h_ = 0.0, filter_a_ = 0.0;  // the sideslip filter's 1 - exp(-h / T) for h
   double tan_beta_max_ = 0.0;  // model sideslip: tan(beta_max) (tan(1) when unbounded), once
+  bool sway_extra_ = false;    // model sideslip: p_.sway_terms.extra_damping(), once
 };
 
 }  // namespace coxswain

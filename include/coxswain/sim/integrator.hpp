@@ -72,13 +72,12 @@ inline VesselState integrate_plant_with(const PlantTruth& truth, IntegratorMetho
   const bool still = current.speed == 0.0;
   const double cn = current.speed * std::cos(current.direction);
   const double ce = current.speed * std::sin(current.direction);
-  const bool extra = truth.terms.extra_damping();
   auto f = [&](const VesselState& s, double c, double sn, const BodyForce& d) {
     if (still)
-      return maneuvering_derivative_cs(truth.params, truth.terms, truth.deviation, s, c, sn, tau, d,
-                                       extra);
+      return maneuvering_derivative_cs(truth.params, truth.terms, truth.deviation, s, c, sn, tau,
+                                       d);
     return maneuvering_derivative_current_cs(truth.params, truth.terms, truth.deviation, s, c, sn,
-                                             tau, d, cn, ce, extra);
+                                             tau, d, cn, ce);
   };
   VesselState s = s0;
   BodyForce d_start = source(0);

@@ -101,13 +101,12 @@ inline double sway_numerator(const VesselParams& p, const ManeuveringTerms& t, d
   return sway_numerator(p, t, u, v, r, t.extra_damping());
 }
 
-/// f = M^-1 (-C(nu) nu - D(nu) nu): the accelerations without input, what eq. (5) calls f, with
-/// `extra` = t.extra_damping() given (the plant's integrator tests it once a period, not once a
-/// stage: 14 comparisons). For a diagonal vessel the same operations as nominal_accel(), so the
-/// same doubles.
+/// f = M^-1 (-C(nu) nu - D(nu) nu): the accelerations without input, what eq. (5) calls f. For
+/// a diagonal vessel the same operations as nominal_accel(), so the same doubles.
 inline NominalAccel maneuvering_accel(const VesselParams& p, const ManeuveringTerms& t, double u,
-                                      double v, double r, bool extra) {
+                                      double v, double r) {
   // eq. (5) numerators: -C(nu) nu - D_L nu of the diagonal model
+  const bool extra = t.extra_damping();
   double n_u = p.m22 * v * r - p.d11 * u;
   const double n_v = sway_numerator(p, t, u, v, r, extra);
   double n_r = (p.m11 - p.m22) * u * v - p.d33 * r;
@@ -127,12 +126,6 @@ inline NominalAccel maneuvering_accel(const VesselParams& p, const ManeuveringTe
   return {n_u / p.m11, (p.m33 * n_v - t.m23 * n_r) / det, (p.m22 * n_r - t.m23 * n_v) / det};
 }
 
-/// The same, testing t.extra_damping() itself.
-inline NominalAccel maneuvering_accel(const VesselParams& p, const ManeuveringTerms& t, double u,
-                                      double v, double r) {
-  return maneuvering_accel(p, t, u, v, r, t.extra_damping());
-}
-
 /// Time derivative of the state for the general model: kinematics eq. (3), dynamics
 /// M nu' = M (1 + k) f + tau + b with f = maneuvering_accel() and the deviation of Remark 1
 /// applied per axis to f, as eq. (4) does. cos(psi), sin(psi) supplied by the caller. With
@@ -140,8 +133,8 @@ inline NominalAccel maneuvering_accel(const VesselParams& p, const ManeuveringTe
 inline VesselState maneuvering_derivative_cs(const VesselParams& p, const ManeuveringTerms& t,
                                              const ModelDeviation& dev, const VesselState& s,
                                              double c, double sn, const Wrench& tau,
-                                             const BodyForce& d, bool extra) {
-  const NominalAccel f = maneuvering_accel(p, t, s.u, s.v, s.r, extra);
+                                             const BodyForce& d) {
+  const NominalAccel f = maneuvering_accel(p, t, s.u, s.v, s.r);
   VesselState ds;
   ds.x = s.u * c - s.v * sn;  // eq. (3)
   ds.y = s.u * sn + s.v * c;
@@ -165,16 +158,18 @@ inline VesselState maneuvering_derivative_cs(const VesselParams& p, const Maneuv
 /// (Fossen 2021, eqs. 6.111-6.116 and Property 10.1: for a constant irrotational current the
 /// rigid-body terms in nu equal those in nu_r, so C and D both take nu_r, as MSS and PVS
 /// integrate it). The deviation of Remark 1 scales f(nu_r).
-inline VesselState maneuvering_derivative_current_cs(
-    const VesselParams& p, const ManeuveringTerms& t, const ModelDeviation& dev,
-    const VesselState& s, double c, double sn, const Wrench& tau, const BodyForce& d,
-    double current_north, double current_east, bool extra) {
+inline VesselState maneuvering_derivative_current_cs(const VesselParams& p,
+                                                     const ManeuveringTerms& t,
+                                                     const ModelDeviation& dev,
+                                                     const VesselState& s, double c, double sn,
+                                                     const Wrench& tau, const BodyForce& d,
+                                                     double current_north, double current_east) {
   const double u_c = current_north * c + current_east * sn;
   const double v_c = -current_north * sn + current_east * c;
   VesselState rel = s;
   rel.u -= u_c;
   rel.v -= v_c;
-  VesselState ds = maneuvering_derivative_cs(p, t, dev, rel, c, sn, tau, d, extra);
+  VesselState ds = maneuvering_derivative_cs(p, t, dev, rel, c, sn, tau, d);
   ds.x = s.u * c - s.v * sn;  // eq. (3) with the velocity over ground
   ds.y = s.u * sn + s.v * c;
   ds.u += s.r * v_c;
@@ -185,8 +180,7 @@ inline VesselState maneuvering_derivative_current_cs(
 inline VesselState maneuvering_derivative(const VesselParams& p, const ManeuveringTerms& t,
                                           const ModelDeviation& dev, const VesselState& s,
                                           const Wrench& tau, const BodyForce& d) {
-  return maneuvering_derivative_cs(p, t, dev, s, std::cos(s.psi), std::sin(s.psi), tau, d,
-                                   t.extra_damping());
+  return maneuvering_derivative_cs(p, t, dev, s, std::cos(s.psi), std::sin(s.psi), tau, d);
 }
 
 /// The force M (k f) the deviation adds (what an observer on the nominal model sees besides b).

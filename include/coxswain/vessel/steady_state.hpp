@@ -77,6 +77,10 @@ struct SwayGuess {
 /// steady_turn_sway() when they do not converge within [-v_max, v_max].
 double steady_turn_sway_near(const VesselParams& p, const ManeuveringTerms& t, double u,
                              double kappa, double v_max, double side_force, SwayGuess& guess);
+/// The same with `extra` = t.extra_damping() given (a controller tests it once, not each period).
+double steady_turn_sway_near(const VesselParams& p, const ManeuveringTerms& t, double u,
+                             double kappa, double v_max, double side_force, SwayGuess& guess,
+                             bool extra);
 
 /// What following a path at surge speed u costs in steady state, in the worst case over the
 /// path: the steady turn at its largest curvature plus the largest disturbance on each axis.
