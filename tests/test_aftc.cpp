@@ -381,6 +381,7 @@ TEST(AftcParams, KeysAreThePaperNames) {
                                              "sideslip_preview_time",
                                              "side_force_filter_time",
                                              "side_force_frequency_time",
+                                             "shaping_turn_zero",
                                              "cross_term_length",
                                              "r_d_max",
                                              "nn_gain_max_r",

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "coxswain/control/aftc.hpp"
@@ -171,8 +172,8 @@ TEST(WrongWayCourse, RobustRulesSlowTheGuidanceBelowTheZero) {
     ASSERT_GT(z, 0.0);
     EXPECT_DOUBLE_EQ(p.Delta, 3.0 * u_d / z) << u_d;  // above 2.5 L and 4 u_d m33 / d33 here
     EXPECT_EQ(p.sideslip_compensation, "model");
-    EXPECT_DOUBLE_EQ(p.sideslip_filter_time, 0.3 * p.Delta / u_d);
-    EXPECT_DOUBLE_EQ(p.sideslip_preview_time, 1.5 * p.sideslip_filter_time);
+    EXPECT_DOUBLE_EQ(p.sideslip_filter_time, 0.2 * p.Delta / u_d);
+    EXPECT_DOUBLE_EQ(p.sideslip_preview_time, p.sideslip_filter_time + 0.15 * p.Delta / u_d);
     // The side-force shaping's averages over 1 / z ("Side-force shaping"); none in the paper's.
     EXPECT_DOUBLE_EQ(p.side_force_frequency_time, 1.0 / z) << u_d;
     EXPECT_EQ(resolve_aftc_params(AftcParams::paper(), ctx).side_force_frequency_time, 0.0);
@@ -242,6 +243,45 @@ TEST(WrongWayCourse, ModelCompensationIsTheSteadyTurnsSideslipAhead) {
   Ialos here(corner, ip);
   here.reset(30.0, 0.0, 0.0);
   EXPECT_NEAR(here.evaluate(m).psi_d, 0.0, 1e-12);  // no curvature under the vessel
+}
+
+TEST(WrongWayCourse, ShortSideslipFilterFollowsTheSinesTurns) {
+  // The full CyberShip II (10 % deviation, no disturbance) on the paper's sine from its crest,
+  // on the path at u_d: the compensation's low pass flattens each turn's sideslip (about 0.18 rad
+  // at 0.15 m/s) by T_beta^2 / 2 beta'' beyond the delay its preview takes back. The rules of
+  // session 9 (T_beta = 0.3 Delta / u_d, the curvature 1.5 T_beta ahead) left 0.139 m of tail
+  // RMS(y_e) at 0.3 m/s over 900 s and 0.145 m at 0.15 m/s over 2000 s; T_beta = 0.2 Delta / u_d
+  // with the same lead beyond it (0.15 Delta / u_d) 0.079 and 0.077 m (docs/equations.md,
+  // "Wrong-way course", (4)-(5)).
+  const auto run = [](double u_d, double T, bool old_rules) {
+    const VesselPreset& cs = preset("cybership2");
+    const ControllerContext ctx = context_of(cs, u_d, SineCurve{20.0, 20.0});
+    const AftcParams p = resolve_aftc_params(AftcParams{}, ctx);
+    const double T_beta = 0.3 * p.Delta / u_d;
+    const std::string keys = old_rules
+                                 ? "sideslip_filter_time: " + std::to_string(T_beta) +
+                                       ", sideslip_preview_time: " + std::to_string(1.5 * T_beta)
+                                 : "";
+    const std::string u = std::to_string(u_d);
+    return run_scenario(
+        load_scenario_text(
+            "duration: " + std::to_string(T) +
+                "\npath: {type: sine, amplitude: 20, wavelength: 20}\n"
+                "vessel: {preset: cybership2, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1}}\n"
+                "initial_state: {x: 51.41592653589793, y: 31.41592653589793, psi_deg: 45, u: " +
+                u + "}\ncontroller: {type: aftc, u_d: " + u + ", aftc: {" + keys +
+                "}}\noutput: {record_every: 10, lyapunov: false}\n",
+            "cs2-sine"),
+        "aftc");
+  };
+  for (const auto& [u_d, T] : {std::pair{0.3, 900.0}, std::pair{0.15, 2000.0}}) {
+    const RunArtifacts now = run(u_d, T, false), before = run(u_d, T, true);
+    ASSERT_EQ(now.result.status, RunStatus::ok);
+    ASSERT_EQ(before.result.status, RunStatus::ok);
+    EXPECT_LT(now.result.metrics.rms_ye_tail, 0.09) << u_d;  // the battery's bound is 0.1 m
+    EXPECT_GT(before.result.metrics.rms_ye_tail, 0.12) << u_d;
+    EXPECT_LT(now.result.metrics.tv_tau_r, 1.1 * before.result.metrics.tv_tau_r) << u_d;
+  }
 }
 
 TEST(WrongWayCourse, MeasuredSideslipLimitCyclesWhereTheModelsDoesNot) {
@@ -351,11 +391,17 @@ void expect_smaller_error(double u_d, double omega, const std::string& keys,
 TEST(WrongWayCourse, SideForceFilterFollowsASwayForceTheSideslipFilterLags) {
   // At 0.3 m/s (z = 0.055 rad/s) a sway force at 0.01 and 0.05 rad/s: with the side force
   // through 1 / (tau s + 1)^2 alone the tail's RMS(y_e) falls by more than a tenth against the
-  // side force inside T_beta's low pass (16 s here; measured: a quarter at 0.01 rad/s, 14 % at
-  // 0.05), with inputs that vary no more. (The filter alone: its shaping, tested below, off.)
+  // side force inside T_beta's low pass, with inputs that vary no more. (The filter alone: its
+  // shaping, tested below, off.) Against the T_beta it was made for, session 9's 0.3 Delta / u_d
+  // (16 s here; measured: a quarter at 0.01 rad/s, 14 % at 0.05); at the default 0.2 Delta / u_d
+  // (11 s) the lag it takes back is smaller: 0.0895 against 0.0935 m at 0.05 rad/s.
+  const ControllerContext ctx = context_of(preset("cybership2"), 0.3);
+  const std::string T_beta =
+      "sideslip_filter_time: " + std::to_string(resolve_aftc_params(AftcParams{}, ctx).Delta) +
+      ", ";  // 0.3 Delta / u_d at u_d = 0.3 m/s
   for (const double omega : {0.01, 0.05})
-    expect_smaller_error(0.3, omega, "side_force_frequency_time: 0", "side_force_filter_time: 0",
-                         0.9, 0.1);
+    expect_smaller_error(0.3, omega, T_beta + "side_force_frequency_time: 0",
+                         T_beta + "side_force_filter_time: 0", 0.9, 0.1);
 }
 
 TEST(WrongWayCourse, AFasterSideForceFilterCyclesThroughTheModelsDeviation) {
@@ -408,6 +454,26 @@ TEST(WrongWayCourse, SideForceShapingKeepsASteadyForceUnderATone) {
   ASSERT_EQ(plain.result.status, RunStatus::ok);
   EXPECT_LT(shaped.result.metrics.rms_ye_tail, 0.5 * plain.result.metrics.rms_ye_tail);
   EXPECT_LT(shaped.result.metrics.rms_ye_tail, 0.05);
+}
+
+TEST(WrongWayCourse, ShapingTurnZeroFollowsTheSwayDampingOfTheCompensatedTurn) {
+  // shaping_turn_zero (off by default): the shaping's zero z taken where the sway damping of the
+  // compensation's steady turn puts it, z (d22 + 2 d22_v |v|) / d22. Under a sway force of
+  // 0.01 N at 0.05 rad/s at 0.15 m/s the compensated sway peaks at several mm/s (the static
+  // compensation of 0.01 N, 8.4 mm/s), the zero moves from 0.022 up to about 0.036 rad/s, and the
+  // tone asks for more of the static compensation and less lead: tail RMS(y_e) 0.011 against
+  // 0.020 m, TV(tau_r) 0.32 against 0.25 N m.
+  const RunArtifacts on = sway_force_run(0.15, 0.05, "shaping_turn_zero: on"),
+                     off = sway_force_run(0.15, 0.05, "");
+  ASSERT_EQ(on.result.status, RunStatus::ok);
+  ASSERT_EQ(off.result.status, RunStatus::ok);
+  EXPECT_LT(on.result.metrics.rms_ye_tail, 0.7 * off.result.metrics.rms_ye_tail);
+  EXPECT_LT(on.result.metrics.rms_ye_tail, 0.015);
+  EXPECT_LT(on.result.metrics.tv_tau_r, 1.5 * off.result.metrics.tv_tau_r);
+  // Resolved off in both profiles unless asked for.
+  const ControllerContext ctx = context_of(preset("cybership2"), 0.15);
+  EXPECT_EQ(resolve_aftc_params(AftcParams{}, ctx).shaping_turn_zero, "off");
+  EXPECT_EQ(resolve_aftc_params(AftcParams::paper(), ctx).shaping_turn_zero, "off");
 }
 
 TEST(WrongWayCourse, SideForceTakenIsTheLevelAndTheShapedRest) {

@@ -133,6 +133,7 @@ AftcController::AftcController(ControllerContext ctx, AftcParams params)
     const double prefilter = zero > 0.0 ? 1.0 / (3.0 * zero) : tau;
     side_force_frequency_.emplace(prefilter, params_.side_force_frequency_time,
                                   kLevelTimes * params_.side_force_frequency_time);
+    turn_zero_ = switch_on(params_.shaping_turn_zero) && zero > 0.0;
   }
   los_ = params_.guidance_law == "los";
   if (!los_ && params_.guidance_law != "ialos")
@@ -192,9 +193,24 @@ void AftcController::front_end(const Measurement& m, AftcStep& st, bool observe_
       // The level m (a steady force) compensated as it is, the rest shaped for its frequency.
       const FrequencyEstimator& e = *side_force_frequency_;
       const double m_level = e.level(), m_rate = e.level_rate();
+      // Robust, shaping_turn_zero: z = d22 / (m22 (rho - 1)) of the linear sway row with d22
+      // replaced by the sway damping linearized at the compensation's steady-turn sway v (the
+      // last period's root), d/dv of (d22 + d22_v |v| + d22_vv v^2) v (maneuvering_model.hpp):
+      // the nonlinear damping moves the zero from 0.022 to 0.07 rad/s in the sine's turns at
+      // 0.15 m/s (docs/equations.md, "Side-force shaping").
+      const SideForceShaping* sh = &shaping_;
+      SideForceShaping at_turn;
+      if (turn_zero_) {
+        const double v = std::abs(ialos_.state().steady_sway.v);
+        const ManeuveringTerms& t = ctx_.nominal_terms;
+        const double d22 = ctx_.nominal.d22;
+        at_turn = shaping_;
+        at_turn.inv_zero *= d22 / (d22 + (2.0 * t.d22_v + 3.0 * t.d22_vv * v) * v);
+        sh = &at_turn;
+      }
       st.side_force =
-          shaped_side_force(y1 - m_level, y1_rate - m_rate, e.frequency_squared(), shaping_) +
-          m_level + T_beta * m_rate;
+          shaped_side_force(y1 - m_level, y1_rate - m_rate, e.frequency_squared(), *sh) + m_level +
+          T_beta * m_rate;
     } else {
       st.side_force = y1 + T_beta * y1_rate;
     }

@@ -106,14 +106,16 @@ void robust_values(AftcParams& p, const ControllerContext& ctx) {
   // The measured sideslip low-passed with its corner at 10 u_d / Delta, about the yaw-rate loop's
   // bandwidth: sideslip changing at the guidance's pace is compensated, the heading loop's own
   // fast sway is not fed back into psi_d (docs/equations.md, "Sideslip filter").
-  // With the model's compensation (where the course turns the wrong way first) 0.3 Delta / u_d,
-  // 0.9 / z with the Delta above: the compensation, which the FCDO's side force enters, then
-  // changes no faster than the zero allows (docs/equations.md, "Wrong-way course").
+  // With the model's compensation (where the course turns the wrong way first) 0.2 Delta / u_d,
+  // 0.6 / z with the Delta above: the compensation, which the FCDO's side force enters, then
+  // changes no faster than the zero allows; no slower, since a first-order low pass behind a
+  // preview flattens the turn's sideslip by T_beta^2 / 2 beta'' beyond the delay the preview
+  // takes back (docs/equations.md, "Wrong-way course", (4)).
   const bool model = p.sideslip_compensation == "model";
-  rule(p.sideslip_filter_time, (model ? 0.3 : 0.1) * Delta / u_d);
-  // The model's compensation read ahead by 1.5 filter time constants: one takes back the low
-  // pass's delay, the rest the heading loop's (chosen from the battery, docs/field.md).
-  rule(p.sideslip_preview_time, model ? 1.5 * p.sideslip_filter_time : 0.0);
+  rule(p.sideslip_filter_time, (model ? 0.2 : 0.1) * Delta / u_d);
+  // The model's compensation read ahead by the filter's time constant, which takes back the low
+  // pass's delay, plus 0.15 Delta / u_d (0.45 / z), the zero's lead (docs/equations.md, (5)).
+  rule(p.sideslip_preview_time, model ? p.sideslip_filter_time + 0.15 * Delta / u_d : 0.0);
 
   // Yaw: heading bandwidth k_psi = 3 u_d / Delta (three times the guidance's own rate u_d / Delta),
   // the yaw-rate loop three times faster again (omega_r = k_r / m33 = 3 k_psi), surge at k_psi.
@@ -181,6 +183,9 @@ AftcParams resolve_aftc_params(const AftcParams& in, const ControllerContext& ct
   for (std::string* s : {&p.beta_windup_guard, &p.sideslip_compensation, &p.conditional_adaptation,
                          &p.fcdo_power_layer})
     rule(*s, robust);
+  // Off in both profiles unless asked for: it answers the last full-CyberShip-II sine cases but
+  // costs over the instruction budget (docs/equations.md, "Side-force shaping").
+  rule(p.shaping_turn_zero, false);
   // The power layer's slope: 0.4 / h, so that with D1 h = 0.1 and the boundary layer's 0.4 the
   // observer's inner linear gain stays at h k = 0.9 < 1.
   p.fcdo.power_layer_slope = switch_on(p.fcdo_power_layer) ? 0.4 / ctx.control_period : 0.0;

@@ -99,6 +99,7 @@ struct AftcParams {
   double sideslip_preview_time = kAuto;         // model: curvature read U times this ahead (s)
   double side_force_filter_time = kAuto;        // model: the side force's own low pass (s)
   double side_force_frequency_time = kAuto;     // its shaping's frequency averaging time (s)
+  std::string shaping_turn_zero = "auto";       // the shaping's zero at the compensated turn
   double cross_term_length = kAuto;             // Lambda of the scaled cross term (m)
   double r_d_max = kAuto;                       // bound of the virtual yaw rate r_d (rad/s)
   double Theta_r_max = kAuto;                   // projection bound of Theta_r_hat
@@ -198,10 +199,10 @@ void visit_params(V& v, AftcParams& p) {
            "model where the course answers a turn the wrong way first, else on");
   v.number("sideslip_filter_time", p.sideslip_filter_time, nonneg_a, "s",
            "robust, with sideslip_compensation: time constant of the low pass the compensated "
-           "sideslip goes through; auto = 0.1 Delta / u_d (0.3 with model); 0 = unfiltered");
+           "sideslip goes through; auto = 0.1 Delta / u_d (0.2 with model); 0 = unfiltered");
   v.number("sideslip_preview_time", p.sideslip_preview_time, nonneg_a, "s",
            "robust, with sideslip_compensation model: the path's curvature read U times this "
-           "ahead; auto = 1.5 sideslip_filter_time with model, else 0");
+           "ahead; auto = sideslip_filter_time + 0.15 Delta / u_d with model, else 0");
   v.number("side_force_filter_time", p.side_force_filter_time, nonneg_a, "s",
            "robust, with sideslip_compensation model: the FCDO's side force reaches the "
            "compensation through a critically damped second-order low pass of this time constant "
@@ -215,6 +216,11 @@ void visit_params(V& v, AftcParams& p) {
            "that frequency, the filters' lags taken back there), the estimate averaged over two "
            "cascaded windows of this time constant; auto = 1 / z where the course has such a "
            "zero, else 0; 0 = off");
+  v.choice("shaping_turn_zero", p.shaping_turn_zero, sw,
+           "robust, with side_force_frequency_time > 0: the shaping's zero z taken at the "
+           "compensation's steady turn, z (d22 + 2 d22_v |v| + 3 d22_vv v^2) / d22 with v its "
+           "sway (the sway damping linearized there), instead of at v = 0; auto = off (over the "
+           "instruction budget, docs/equations.md)");
   v.number("actuator_lag", p.actuator_lag, nonneg_a, "s",
            "robust: eq. (28) takes the applied command through a first-order lag of this time "
            "constant, the force the actuators have produced by then; auto = the thrusters' own "
@@ -395,6 +401,7 @@ class AftcController final : public Controller {
   bool side_force_filtered_ = false;      // side_force_filter_time > 0 with the model sideslip
   std::optional<FrequencyEstimator> side_force_frequency_;  // robust, side-force shaping, if on
   SideForceShaping shaping_;                                // its constants
+  bool turn_zero_ = false;      // robust, shaping_turn_zero: the shaping's zero at the turn's sway
   double lag_factor_ = 0.0;     // robust, actuator lag: 1 - exp(-h / actuator_lag), 0 when off
   bool nominal_extra_ = false;  // ctx_.nominal_terms.extra_damping(), tested once
   Wrench produced_;             // its state (AftcState::produced)
