@@ -458,18 +458,29 @@ TEST(WrongWayCourse, SideForceShapingKeepsASteadyForceUnderATone) {
 
 TEST(WrongWayCourse, ShapingTurnZeroFollowsTheSwayDampingOfTheCompensatedTurn) {
   // shaping_turn_zero (off by default): the shaping's zero z taken where the sway damping of the
-  // compensation's steady turn puts it, z (d22 + 2 d22_v |v|) / d22. Under a sway force of
-  // 0.01 N at 0.05 rad/s at 0.15 m/s the compensated sway peaks at several mm/s (the static
-  // compensation of 0.01 N, 8.4 mm/s), the zero moves from 0.022 up to about 0.036 rad/s, and the
-  // tone asks for more of the static compensation and less lead: tail RMS(y_e) 0.011 against
-  // 0.020 m, TV(tau_r) 0.32 against 0.25 N m.
-  const RunArtifacts on = sway_force_run(0.15, 0.05, "shaping_turn_zero: on"),
-                     off = sway_force_run(0.15, 0.05, "");
+  // compensated turn puts it, z (d22 + 2 d22_v |v| + 3 d22_vv v^2) / d22 with v = u beta_m (the
+  // low-passed compensation). On the 50 m circle at 0.15 m/s (sway about 0.02 m/s, the zero
+  // from 0.022 to about 0.05 rad/s) under a sway force of 0.01 N at 0.05 rad/s the tone asks for
+  // more of the static compensation and less lead than the zero at rest says: measured, tail
+  // RMS(y_e) 0.0184 against 0.0332 m, TV(tau_r) 2.83 against 2.81 N m.
+  const auto circle_run = [](const std::string& keys) {
+    return run_scenario(
+        load_scenario_text(
+            "duration: 1500\npath: {type: circle, radius: 50}\n"
+            "vessel: {preset: cybership2, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1}}\n"
+            "environment: {disturbance: {v: {terms: [{amplitude: 0.01, omega: 0.05}]}}}\n"
+            "initial_state: {x: 50, y: 0, psi_deg: 90, u: 0.15}\n"
+            "controller: {type: aftc, u_d: 0.15, aftc: {" +
+                keys + "}}\noutput: {record_every: 100, lyapunov: false}\n",
+            "cs2-circle-sway-force"),
+        "aftc");
+  };
+  const RunArtifacts on = circle_run("shaping_turn_zero: on"), off = circle_run("");
   ASSERT_EQ(on.result.status, RunStatus::ok);
   ASSERT_EQ(off.result.status, RunStatus::ok);
   EXPECT_LT(on.result.metrics.rms_ye_tail, 0.7 * off.result.metrics.rms_ye_tail);
-  EXPECT_LT(on.result.metrics.rms_ye_tail, 0.015);
-  EXPECT_LT(on.result.metrics.tv_tau_r, 1.5 * off.result.metrics.tv_tau_r);
+  EXPECT_LT(on.result.metrics.rms_ye_tail, 0.025);
+  EXPECT_LT(on.result.metrics.tv_tau_r, 1.1 * off.result.metrics.tv_tau_r);
   // Resolved off in both profiles unless asked for.
   const ControllerContext ctx = context_of(preset("cybership2"), 0.15);
   EXPECT_EQ(resolve_aftc_params(AftcParams{}, ctx).shaping_turn_zero, "off");

@@ -194,14 +194,16 @@ void AftcController::front_end(const Measurement& m, AftcStep& st, bool observe_
       const FrequencyEstimator& e = *side_force_frequency_;
       const double m_level = e.level(), m_rate = e.level_rate();
       // Robust, shaping_turn_zero: z = d22 / (m22 (rho - 1)) of the linear sway row with d22
-      // replaced by the sway damping linearized at the compensation's steady-turn sway v (the
-      // last period's root), d/dv of (d22 + d22_v |v| + d22_vv v^2) v (maneuvering_model.hpp):
-      // the nonlinear damping moves the zero from 0.022 to 0.07 rad/s in the sine's turns at
-      // 0.15 m/s (docs/equations.md, "Side-force shaping").
+      // replaced by the sway damping linearized at the compensated turn's sway, d/dv of
+      // (d22 + d22_v |v| + d22_vv v^2) v (maneuvering_model.hpp), v = u beta_m with the low-passed
+      // compensation's sideslip (tan beta ~ beta: within 4 % at 0.35 rad; the low-passed one, as
+      // the last period's root would close a loop from the side force through the zero back into
+      // it within a period): the nonlinear damping moves the zero from 0.022 to 0.07 rad/s in the
+      // sine's turns at 0.15 m/s (docs/equations.md, "Side-force shaping").
       const SideForceShaping* sh = &shaping_;
       SideForceShaping at_turn;
       if (turn_zero_) {
-        const double v = std::abs(ialos_.state().steady_sway.v);
+        const double v = std::abs(m.u * ialos_.state().beta_m_filtered);
         const ManeuveringTerms& t = ctx_.nominal_terms;
         const double d22 = ctx_.nominal.d22;
         at_turn = shaping_;
