@@ -139,6 +139,16 @@ TEST(WrongWayCourse, TurnSwayFromTheLastPeriodsRootIsTheSameRoot) {
   const double cold = steady_turn_sway_near(cs.params, cs.terms, u, 1.0 / 25.0, v_max, 0.0, g);
   EXPECT_NEAR(cold, steady_turn_sway(cs.params, cs.terms, u, 1.0 / 25.0, v_max), 1e-10 * v_max);
   EXPECT_EQ(g.v, cold);
+  // After the full search the guess keeps the balance's slope at the root (so that the next
+  // period takes its Newton step instead of searching again): d/dv (n_v + b) by a central
+  // difference, within 1e-4 relative.
+  const auto balance = [&](double v) {
+    return sway_numerator(cs.params, cs.terms, u, v, std::hypot(u, v) / 25.0);
+  };
+  const double dv = 1e-7;
+  const double slope = (balance(cold + dv) - balance(cold - dv)) / (2.0 * dv);
+  ASSERT_LT(slope, 0.0);
+  EXPECT_NEAR(g.slope, slope, 1e-4 * std::abs(slope));
   double worst = 0.0;
   for (int k = 0; k <= 20000; ++k) {  // 200 s at h = 0.01: a corner's worth of change
     const double kappa = 1.0 / 25.0 * std::cos(2e-4 * k), b = 0.02 * std::sin(1e-4 * k);
@@ -457,9 +467,9 @@ TEST(WrongWayCourse, SideForceShapingKeepsASteadyForceUnderATone) {
 }
 
 TEST(WrongWayCourse, ShapingTurnZeroFollowsTheSwayDampingOfTheCompensatedTurn) {
-  // shaping_turn_zero (off by default): the shaping's zero z taken where the sway damping of the
-  // compensated turn puts it, z (d22 + 2 d22_v |v| + 3 d22_vv v^2) / d22 with v = u beta_m (the
-  // low-passed compensation). On the 50 m circle at 0.15 m/s (sway about 0.02 m/s, the zero
+  // shaping_turn_zero (on in the robust profile): the shaping's zero z taken where the sway damping
+  // of the compensated turn puts it, z (d22 + 2 d22_v |v| + 3 d22_vv v^2) / d22 with v = u beta_m
+  // (the low-passed compensation). On the 50 m circle at 0.15 m/s (sway about 0.02 m/s, the zero
   // from 0.022 to about 0.05 rad/s) under a sway force of 0.01 N at 0.05 rad/s the tone asks for
   // more of the static compensation and less lead than the zero at rest says: measured, tail
   // RMS(y_e) 0.0184 against 0.0332 m, TV(tau_r) 2.83 against 2.81 N m.
@@ -475,27 +485,28 @@ TEST(WrongWayCourse, ShapingTurnZeroFollowsTheSwayDampingOfTheCompensatedTurn) {
             "cs2-circle-sway-force"),
         "aftc");
   };
-  const RunArtifacts on = circle_run("shaping_turn_zero: on"), off = circle_run("");
+  const RunArtifacts on = circle_run(""), off = circle_run("shaping_turn_zero: off");
   ASSERT_EQ(on.result.status, RunStatus::ok);
   ASSERT_EQ(off.result.status, RunStatus::ok);
   EXPECT_LT(on.result.metrics.rms_ye_tail, 0.7 * off.result.metrics.rms_ye_tail);
   EXPECT_LT(on.result.metrics.rms_ye_tail, 0.025);
   EXPECT_LT(on.result.metrics.tv_tau_r, 1.1 * off.result.metrics.tv_tau_r);
-  // Resolved off in both profiles unless asked for.
+  // Resolved on in the robust profile, off in the paper's.
   const ControllerContext ctx = context_of(preset("cybership2"), 0.15);
-  EXPECT_EQ(resolve_aftc_params(AftcParams{}, ctx).shaping_turn_zero, "off");
+  EXPECT_EQ(resolve_aftc_params(AftcParams{}, ctx).shaping_turn_zero, "on");
   EXPECT_EQ(resolve_aftc_params(AftcParams::paper(), ctx).shaping_turn_zero, "off");
 }
 
 TEST(WrongWayCourse, SideForceTakenIsTheLevelAndTheShapedRest) {
   // With the shaping on, the side force the compensation takes in an update is, of the states at
   // its start, m + T_beta m' + shaped_side_force(y1 - m, y1' - m', w), m the estimator's level
-  // (1 / (T_m s + 1)^2, T_m = 3 T_w), w its estimate, with the controller's own constants.
+  // (1 / (T_m s + 1)^2, T_m = 3 T_w), w its estimate, with the controller's own constants (the
+  // zero at rest: shaping_turn_zero off).
   const Scenario s = load_scenario_text(
       "duration: 300\npath: {type: straight}\nvessel: {preset: cybership2}\n"
       "environment: {disturbance: {v: {constant: 0.005, terms: [{amplitude: 0.01, omega: "
       "0.05}]}}}\ninitial_state: {x: 0, y: 0, psi_deg: 0, u: 0.3}\n"
-      "controller: {type: aftc, u_d: 0.3}\n",
+      "controller: {type: aftc, u_d: 0.3, aftc: {shaping_turn_zero: off}}\n",
       "cs2-shaped-side-force");
   const ControllerContext ctx = controller_context(s);
   AftcController c(ctx, s.controller.aftc);

@@ -183,9 +183,9 @@ AftcParams resolve_aftc_params(const AftcParams& in, const ControllerContext& ct
   for (std::string* s : {&p.beta_windup_guard, &p.sideslip_compensation, &p.conditional_adaptation,
                          &p.fcdo_power_layer})
     rule(*s, robust);
-  // Off in both profiles unless asked for: it answers the last full-CyberShip-II sine cases but
-  // costs over the instruction budget (docs/equations.md, "Side-force shaping").
-  rule(p.shaping_turn_zero, false);
+  // On in the robust profile (it acts only where the shaping does: a course with a zero); it
+  // answers the full CyberShip II's last sine cases (docs/equations.md, "Side-force shaping").
+  rule(p.shaping_turn_zero, robust);
   // The power layer's slope: 0.4 / h, so that with D1 h = 0.1 and the boundary layer's 0.4 the
   // observer's inner linear gain stays at h k = 0.9 < 1.
   p.fcdo.power_layer_slope = switch_on(p.fcdo_power_layer) ? 0.4 / ctx.control_period : 0.0;

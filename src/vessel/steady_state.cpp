@@ -187,7 +187,13 @@ double steady_turn_sway_near(const VesselParams& p, const ManeuveringTerms& t, d
     }
   }
   const double v = held_turn_root(g, v_max, 30);  // steady_turn_sway()'s default iterations
-  guess = {v, 0.0};
+  // The slope at the root for the next period's Newton step, by a difference over 1e-6 v_max
+  // (one evaluation more): left unknown (0), the next period would start its secant steps from
+  // a probe and, four steps short of the tolerance, search again, every period while the turn
+  // changes (docs/performance.md).
+  const double dv = (v > 0.0 ? -1e-6 : 1e-6) * v_max;
+  const double slope = (g(v + dv) - g(v)) / dv;
+  guess = {v, std::isfinite(slope) && slope < 0.0 ? slope : 0.0};
   return v;
 }
 

@@ -220,7 +220,7 @@ void visit_params(V& v, AftcParams& p) {
            "robust, with side_force_frequency_time > 0: the shaping's zero z taken at the "
            "compensated turn, z (d22 + 2 d22_v |v| + 3 d22_vv v^2) / d22 with v = u times the "
            "low-passed compensation's sideslip (the sway damping linearized there), instead of "
-           "at v = 0; auto = off (over the instruction budget, docs/equations.md)");
+           "at v = 0; auto = on in the robust profile");
   v.number("actuator_lag", p.actuator_lag, nonneg_a, "s",
            "robust: eq. (28) takes the applied command through a first-order lag of this time "
            "constant, the force the actuators have produced by then; auto = the thrusters' own "
