@@ -157,6 +157,16 @@ TEST(WrongWayCourse, TurnSwayFromTheLastPeriodsRootIsTheSameRoot) {
     worst = std::max(worst, std::abs(std::atan(v / u) - std::atan(ref / u)));
   }
   EXPECT_LT(worst, 1e-4);
+  // A turn whose root lies just beyond v_max: +-v_max every period, never beyond (the Newton
+  // step from the bound, on the slope kept after the search, points outward).
+  const double root = steady_turn_sway(cs.params, cs.terms, 0.15, 1.0 / 25.0, 1.0);
+  const double v_tight = 0.99999 * std::abs(root);
+  SwayGuess at_bound;
+  for (int k = 0; k < 4; ++k) {
+    const double v =
+        steady_turn_sway_near(cs.params, cs.terms, 0.15, 1.0 / 25.0, v_tight, 0.0, at_bound);
+    EXPECT_EQ(std::abs(v), v_tight) << k;
+  }
   SwayGuess outside{2.0 * v_max, -1.0};
   EXPECT_NEAR(steady_turn_sway_near(cs.params, cs.terms, u, 1.0 / 25.0, v_max, 0.0, outside), cold,
               1e-10 * v_max);
@@ -527,6 +537,48 @@ TEST(WrongWayCourse, SideForceTakenIsTheLevelAndTheShapedRest) {
   EXPECT_NEAR(st.side_force,
               m + T * m_rate + shaped_side_force(y1 - m, y1_rate - m_rate, w2, shaping), 1e-15);
   EXPECT_GT(std::abs(m), 1e-4);  // the level holds the steady part
+}
+
+TEST(WrongWayCourse, SideForceAtTheTurnsZeroHasTheZeroScaledByTheSwayDamping) {
+  // shaping_turn_zero (the robust default): the same, with the shaping's 1 / z scaled by
+  // d22 / (d22 + (2 d22_v + 3 d22_vv v) v), v = |u beta_m| of the update's measurement and the
+  // low-passed compensation's sideslip at its start; on the 50 m circle the factor is well
+  // below 1.
+  const Scenario s = load_scenario_text(
+      "duration: 300\npath: {type: circle, radius: 50}\nvessel: {preset: cybership2}\n"
+      "environment: {disturbance: {v: {constant: 0.005, terms: [{amplitude: 0.01, omega: "
+      "0.05}]}}}\ninitial_state: {x: 50, y: 0, psi_deg: 90, u: 0.15}\n"
+      "controller: {type: aftc, u_d: 0.15}\n",
+      "cs2-turn-zero-side-force");
+  const ControllerContext ctx = controller_context(s);
+  AftcController c(ctx, s.controller.aftc);
+  const AftcParams& p = c.params();
+  ASSERT_EQ(p.shaping_turn_zero, "on");
+  const RunResult run = simulate(s.loop, s.truth, s.initial, c, nullptr);
+  ASSERT_EQ(run.status, RunStatus::ok);
+  const VesselState& x = run.final_state;
+  const Measurement meas{run.t_end + s.loop.control_period, x.x, x.y, x.psi, x.u, x.v, x.r};
+  c.update(meas);
+  ASSERT_FALSE(c.fault());
+  const AftcStep& st = c.last_step();
+  const SecondOrderLowPassState& f = st.state.side_force_filter;
+  const FrequencyEstimatorState& e = st.state.side_force_frequency;
+  const double tau = p.side_force_filter_time, T = p.sideslip_filter_time;
+  const double T_m = 3.0 * p.side_force_frequency_time;
+  const double y1 = f.y1, y1_rate = (f.y2 - f.y1) / tau;
+  const double m = e.level.y1, m_rate = (e.level.y2 - e.level.y1) / T_m;
+  const double w2 = std::max(0.0, e.curvature[1]) / e.power[1];
+  SideForceShaping shaping =
+      side_force_shaping(course_response(ctx.nominal, ctx.nominal_terms, 0.15).zero, tau, T);
+  const double v = std::abs(meas.u * st.state.guidance.beta_m_filtered);
+  const ManeuveringTerms& t = ctx.nominal_terms;
+  const double d22 = ctx.nominal.d22;
+  const double factor = d22 / (d22 + (2.0 * t.d22_v + 3.0 * t.d22_vv * v) * v);
+  EXPECT_LT(factor, 0.9);
+  shaping.inv_zero *= factor;
+  EXPECT_NEAR(st.side_force,
+              m + T * m_rate + shaped_side_force(y1 - m, y1_rate - m_rate, w2, shaping),
+              1e-13 * (1.0 + std::abs(st.side_force)));
 }
 
 TEST(WrongWayCourse, SideForceTakenIsTheFiltersValuePlusTheSideslipFiltersLead) {

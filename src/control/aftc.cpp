@@ -194,8 +194,10 @@ void AftcController::front_end(const Measurement& m, AftcStep& st, bool observe_
       const FrequencyEstimator& e = *side_force_frequency_;
       const double m_level = e.level(), m_rate = e.level_rate();
       // Robust, shaping_turn_zero: z = d22 / (m22 (rho - 1)) of the linear sway row with d22
-      // replaced by the sway damping linearized at the compensated turn's sway, d/dv of
-      // (d22 + d22_v |v| + d22_vv v^2) v (maneuvering_model.hpp), v = u beta_m with the low-passed
+      // replaced by the sway damping linearized at the compensated turn's sway, d/dv of the
+      // v-only terms (d22 + d22_v |v| + d22_vv v^2) v (maneuvering_model.hpp; the turn's
+      // d22_r |r| and d23_v |v| r are left out: 0.091 against 0.10 rad/s at kappa 0.05 on the
+      // full CyberShip II, docs/equations.md), v = u beta_m with the low-passed
       // compensation's sideslip (tan beta ~ beta: within 4 % at 0.35 rad; the low-passed one, as
       // the last period's root would close a loop from the side force through the zero back into
       // it within a period): the nonlinear damping moves the zero from 0.022 to 0.07 rad/s in the

@@ -71,7 +71,7 @@ AnncController::NetworkPass AnncController::network_pass(const State& x, double 
   // then), 0 <= S <= 1 (exp(-x^2) products of evaluate(); a NaN S makes nn and so the command
   // NaN, which the guard in update() catches), gamma, sigma >= 0 and h sigma <= 1 (validated), so
   // |(1 - h sigma) W + h gamma z S| <= |W| (1 - h sigma) + h gamma |z| <= norm(W) + h gamma |z|;
-  // gamma |z| and sigma norm(W) bounded too.
+  // gamma |z| bounded too (and sigma norm(W), a check kept from when the step formed sigma W).
   // Conservative: it also refuses steps that a test per weight would keep, but only where these
   // pass 1e300 or the norm overflows (weights beyond 1e154), far outside any envelope
   // (docs/reliability.md).

@@ -162,8 +162,10 @@ double steady_turn_sway_near(const VesselParams& p, const ManeuveringTerms& t, d
     // A Newton step of s on the last slope leaves an error of about s times the slope's relative
     // error: a step under 1e-4 v_max is taken without evaluating g again (the slope kept), the
     // common case from period to period (within 1e-4 rad of sideslip for a slope off by 2x).
+    // Clamped: where no root lies within v_max the search returned +-v_max, and the step from
+    // there points beyond it.
     if (slope < 0.0 && std::abs(ga / slope) <= 1e-4 * v_max) {
-      guess.v = a - ga / slope;
+      guess.v = clamp(a - ga / slope, -v_max, v_max);
       return guess.v;
     }
     // Else secant steps, the first on the last slope (a small one when it is unknown).
@@ -188,7 +190,7 @@ double steady_turn_sway_near(const VesselParams& p, const ManeuveringTerms& t, d
   }
   const double v = held_turn_root(g, v_max, 30);  // steady_turn_sway()'s default iterations
   // The slope at the root for the next period's Newton step, by a difference over 1e-6 v_max
-  // (one evaluation more): left unknown (0), the next period would start its secant steps from
+  // (two evaluations more): left unknown (0), the next period would start its secant steps from
   // a probe and, four steps short of the tolerance, search again, every period while the turn
   // changes (docs/performance.md).
   const double dv = (v > 0.0 ? -1e-6 : 1e-6) * v_max;
