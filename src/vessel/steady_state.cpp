@@ -162,10 +162,8 @@ double steady_turn_sway_near(const VesselParams& p, const ManeuveringTerms& t, d
     // A Newton step of s on the last slope leaves an error of about s times the slope's relative
     // error: a step under 1e-4 v_max is taken without evaluating g again (the slope kept), the
     // common case from period to period (within 1e-4 rad of sideslip for a slope off by 2x).
-    // Clamped: where no root lies within v_max the search returned +-v_max, and the step from
-    // there points beyond it.
     if (slope < 0.0 && std::abs(ga / slope) <= 1e-4 * v_max) {
-      guess.v = clamp(a - ga / slope, -v_max, v_max);
+      guess.v = a - ga / slope;
       return guess.v;
     }
     // Else secant steps, the first on the last slope (a small one when it is unknown).
@@ -195,7 +193,10 @@ double steady_turn_sway_near(const VesselParams& p, const ManeuveringTerms& t, d
   // changes (docs/performance.md).
   const double dv = (v > 0.0 ? -1e-6 : 1e-6) * v_max;
   const double slope = (g(v + dv) - g(v)) / dv;
-  guess = {v, std::isfinite(slope) && slope < 0.0 ? slope : 0.0};
+  // Not at +-v_max, where no root lies within the bound: a Newton step from there would point
+  // beyond it (the secant steps and the search below keep to the bound).
+  const bool root = std::abs(v) < v_max;
+  guess = {v, root && std::isfinite(slope) && slope < 0.0 ? slope : 0.0};
   return v;
 }
 
