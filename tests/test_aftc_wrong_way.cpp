@@ -370,20 +370,22 @@ TEST(WrongWayCourse, SideForceFilterRuleIsTheHeadingLoopsNaturalFrequency) {
 
 namespace {
 
-/// The full CyberShip II on its line at u_d under the sway force `sway` (a disturbance axis's
-/// YAML), from rest on the path, with `keys` in the AFTC section and the plant's deviation `dev`
-/// on every axis, for 1500 s.
-RunArtifacts sway_run(double u_d, const std::string& sway, const std::string& keys, double dev) {
+/// The full CyberShip II at u_d under the sway force `sway` (a disturbance axis's YAML), starting
+/// at u_d on the path (a line, or `path` from `start`), with `keys` in the AFTC section and the
+/// plant's deviation `dev` on every axis, for 1500 s.
+RunArtifacts sway_run(double u_d, const std::string& sway, const std::string& keys, double dev,
+                      const std::string& path = "{type: straight}",
+                      const std::string& start = "x: 0, y: 0, psi_deg: 0") {
   const std::string d = std::to_string(dev), u = std::to_string(u_d);
   return run_scenario(
-      load_scenario_text("duration: 1500\npath: {type: straight}\n"
-                         "vessel: {preset: cybership2, deviation: {k_u: " +
-                             d + ", k_v: " + d + ", k_r: " + d +
-                             "}}\nenvironment: {disturbance: {v: {" + sway +
-                             "}}}\ninitial_state: {x: 0, y: 0, psi_deg: 0, u: " + u +
-                             "}\ncontroller: {type: aftc, u_d: " + u + ", aftc: {" + keys +
-                             "}}\noutput: {record_every: 100, lyapunov: false}\n",
-                         "cs2-sway-force"),
+      load_scenario_text(
+          "duration: 1500\npath: " + path +
+              "\n"
+              "vessel: {preset: cybership2, deviation: {k_u: " +
+              d + ", k_v: " + d + ", k_r: " + d + "}}\nenvironment: {disturbance: {v: {" + sway +
+              "}}}\ninitial_state: {" + start + ", u: " + u + "}\ncontroller: {type: aftc, u_d: " +
+              u + ", aftc: {" + keys + "}}\noutput: {record_every: 100, lyapunov: false}\n",
+          "cs2-sway-force"),
       "aftc");
 }
 
@@ -483,17 +485,9 @@ TEST(WrongWayCourse, ShapingTurnZeroFollowsTheSwayDampingOfTheCompensatedTurn) {
   // from 0.022 to about 0.05 rad/s) under a sway force of 0.01 N at 0.05 rad/s the tone asks for
   // more of the static compensation and less lead than the zero at rest says: measured, tail
   // RMS(y_e) 0.0184 against 0.0332 m, TV(tau_r) 2.83 against 2.81 N m.
-  const auto circle_run = [](const std::string& keys) {
-    return run_scenario(
-        load_scenario_text(
-            "duration: 1500\npath: {type: circle, radius: 50}\n"
-            "vessel: {preset: cybership2, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1}}\n"
-            "environment: {disturbance: {v: {terms: [{amplitude: 0.01, omega: 0.05}]}}}\n"
-            "initial_state: {x: 50, y: 0, psi_deg: 90, u: 0.15}\n"
-            "controller: {type: aftc, u_d: 0.15, aftc: {" +
-                keys + "}}\noutput: {record_every: 100, lyapunov: false}\n",
-            "cs2-circle-sway-force"),
-        "aftc");
+  const auto circle_run = [](const std::string& keys) {  // on the circle, from its start
+    return sway_run(0.15, "terms: [{amplitude: 0.01, omega: 0.05}]", keys, 0.1,
+                    "{type: circle, radius: 50}", "x: 50, y: 0, psi_deg: 90");
   };
   const RunArtifacts on = circle_run(""), off = circle_run("shaping_turn_zero: off");
   ASSERT_EQ(on.result.status, RunStatus::ok);
