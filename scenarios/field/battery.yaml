@@ -17,6 +17,8 @@ vessel:
   preset: paper-usv       # each case sets its own (and the 3-DOF ones their deviation, below)
 controller:
   type: aftc              # every gain at its default: the battery judges what a user gets
+  los_pid:
+    guidance: {law: ilos} # the integral LOS a user picks in a current (Borhaug et al. 2008)
 output:
   record_every: 10
   lyapunov: false         # not judged; `--case N` runs faster without it
@@ -24,14 +26,20 @@ output:
 field:
   # One line per vessel preset: its name, the speed it is nominally commanded at (m/s) and, for
   # the 3-DOF models, Remark 1's deviation of the true plant from the nominal one (the paper's
-  # "about 10 percent"); the Otter's is its 6 DOF, which the controllers do not model.
+  # "about 10 percent"); the Otter's is its 6 DOF, which the controllers do not model. Then the
+  # sensor sets of the sensors axis (cycled): full-scale hulls with GNSS, the model-basin hulls
+  # with optical motion capture, each with the navigation filter's default (ekf).
   vessels:
-    - {preset: paper-usv, speed: 1.0, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1}}  # the paper's u_d
+    - {preset: paper-usv, speed: 1.0, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1},  # the paper's u_d
+       sensors: [perfect, rtk-gnss-compass, gnss-compass]}
     # (choice) 0.2 m/s: a model-basin speed of the 1.255 m model ship, linear damping only
-    - {preset: cybership2-diagonal, speed: 0.2, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1}}
+    - {preset: cybership2-diagonal, speed: 0.2, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1},
+       sensors: [perfect, motion-capture, motion-capture-dropouts]}
     # the full model at its preset's nominal speed (docs/vessels.md)
-    - {preset: cybership2, speed: 0.3, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1}}
-    - {preset: otter, speed: 1.5}                 # its preset's nominal speed
+    - {preset: cybership2, speed: 0.3, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1},
+       sensors: [perfect, motion-capture, motion-capture-dropouts]}
+    - {preset: otter, speed: 1.5,                 # its preset's nominal speed
+       sensors: [perfect, rtk-gnss-compass, gnss-compass]}
   # Each path: a scenario path section (or a corner mission, generated), the distance sailed
   # along it (m), besides the way from the start to the path, before the judged tail, and the
   # path variable of the point the starts are placed from (start_theta, default 0).
@@ -56,5 +64,11 @@ field:
   reference_limits: {tau_u_max: 400, tau_r_max: 200}
   motions: [rest, cruising]                              # cycled over the grid
   speed_factors: [0.5, 1, 1.5, 2]                        # cycled over the grid
+  # Cycled over the grid, as fractions of the vessel's nominal speed, across the path's tangent
+  # at the start point: none, a constant one, a Gauss-Markov one (time constant, our choice).
+  currents:
+    - {name: none}
+    - {name: constant, speed: 0.2}
+    - {name: gauss-markov, speed: 0.15, speed_std: 0.05, direction_std_deg: 20, time_constant: 60}
   margin_time_constants: 2                               # duration margin, in m11 / d11
-  feasibility: {thrust_fraction: 0.8, max_sideslip: 0.35}
+  feasibility: {thrust_fraction: 1.0}                    # the whole of each limit

@@ -57,7 +57,7 @@ int run_one_case(const FieldArgs& a, const std::vector<std::string>& types) {
               spec.source.c_str());
   for (std::size_t ax = 0; ax < kFieldAxes; ++ax)
     std::printf(" %s %s%s", field_axis_name(static_cast<FieldAxis>(ax)),
-                spec.axis_value(static_cast<FieldAxis>(ax), c.at[ax]).c_str(),
+                spec.case_value(static_cast<FieldAxis>(ax), c.at).c_str(),
                 ax + 1 < kFieldAxes ? "," : "\n");
   std::printf("scenario   u_d %s m/s, duration %s s, start x %s y %s psi %s deg\n",
               fmt(c.speed).c_str(), fmt(c.duration).c_str(), fmt(c.start.x).c_str(),
@@ -75,7 +75,7 @@ int run_one_case(const FieldArgs& a, const std::vector<std::string>& types) {
                                                            : EvaluationStatus::diverged;
     row.fault_periods = static_cast<std::uint64_t>(run.result.fault_periods);
     for (const auto& [name, v] : metric_list(run.result.metrics)) row.metrics.push_back(v);
-    const auto failures = field_failures(row);
+    const auto failures = field_failures(row, {}, spec.case_value(FieldAxis::sensors, c.at));
     std::string list;
     for (const auto& f : failures) list += (list.empty() ? "" : ", ") + f;
     std::printf("%-10s %s\n", run.controller.c_str(),

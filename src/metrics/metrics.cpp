@@ -12,7 +12,7 @@ bool reverses(double before, double now, double step) {
 }  // namespace
 
 void MetricsAccumulator::add(double t, double x_e, double y_e, const Wrench& cmd,
-                             const Wrench& applied, const Wrench& limited) {
+                             const Wrench& applied, const Wrench& limited, double u, double u_d) {
   const double ax = std::abs(x_e), ay = std::abs(y_e);
   if (samples_ == 0) y0_sign_ = (y_e > 0.0) - (y_e < 0.0);
   m_.iea_xe += ax * h_;
@@ -31,7 +31,14 @@ void MetricsAccumulator::add(double t, double x_e, double y_e, const Wrench& cmd
     const std::size_t i = static_cast<std::size_t>(samples_) % ring_ye_.size();
     ring_ye_[i] = y_e;
     ring_sat_[i] = static_cast<unsigned char>(sat_u | (sat_r << 1));
+    ring_motion_[i] = {applied.tau_u, applied.tau_r, u, u_d};
   } else if (t >= cfg_.tail_start) {
+    if (tail_samples_ > 0) {  // an increment with both of its samples in the tail
+      tail_tv_u_ += std::abs(applied.tau_u - prev_.tau_u);
+      tail_tv_r_ += std::abs(applied.tau_r - prev_.tau_r);
+    }
+    tail_u_ += u;
+    tail_u_d_ += u_d;
     ++tail_samples_;
     tail_sq_ += y_e * y_e;
     m_.max_abs_ye_tail = std::max(m_.max_abs_ye_tail, ay);
@@ -71,15 +78,25 @@ Metrics MetricsAccumulator::result() const {
   long tail_samples = tail_samples_;
   double tail_sq = tail_sq_;
   long tail_sat_u = tail_sat_u_, tail_sat_r = tail_sat_r_;
+  double tail_tv_u = tail_tv_u_, tail_tv_r = tail_tv_r_, tail_u = tail_u_, tail_u_d = tail_u_d_;
   if (!ring_ye_.empty() && samples_ > 0) {
     // The last 20 % of the run as it ended: samples k = 0..K at t = k h with k h >= 0.8 K h.
     const long last = samples_ - 1;
     const long first = static_cast<long>(std::ceil(0.8 * static_cast<double>(last) - 1e-9));
     const long cap = static_cast<long>(ring_ye_.size());
     m.max_abs_ye_tail = 0.0;
-    for (long k = std::max(first, samples_ - cap); k <= last; ++k) {
+    const long from = std::max(first, samples_ - cap);
+    for (long k = from; k <= last; ++k) {
       const std::size_t i = static_cast<std::size_t>(k % cap);
       const double y = ring_ye_[i];
+      const MotionSample& ms = ring_motion_[i];
+      if (k > from) {
+        const MotionSample& before = ring_motion_[static_cast<std::size_t>((k - 1) % cap)];
+        tail_tv_u += std::abs(ms.tau_u - before.tau_u);
+        tail_tv_r += std::abs(ms.tau_r - before.tau_r);
+      }
+      tail_u += ms.u;
+      tail_u_d += ms.u_d;
       ++tail_samples;
       tail_sq += y * y;
       m.max_abs_ye_tail = std::max(m.max_abs_ye_tail, std::abs(y));
@@ -93,6 +110,11 @@ Metrics MetricsAccumulator::result() const {
         static_cast<double>(tail_sat_u) / static_cast<double>(tail_samples);
     m.saturated_fraction_tail_tau_r =
         static_cast<double>(tail_sat_r) / static_cast<double>(tail_samples);
+    const double duration = static_cast<double>(tail_samples) * h_;
+    m.activity_tau_u = range_u_ > 0.0 ? tail_tv_u / duration / range_u_ : 0.0;
+    m.activity_tau_r = range_r_ > 0.0 ? tail_tv_r / duration / range_r_ : 0.0;
+    m.mean_u_tail = tail_u / static_cast<double>(tail_samples);  // NaN without speeds
+    m.mean_u_d_tail = tail_u_d / static_cast<double>(tail_samples);
   }
   if (samples_ > 2) {  // N samples: N - 1 increments, N - 2 consecutive pairs
     m.chatter_tau_u = static_cast<double>(chatter_u_) / static_cast<double>(samples_ - 2);

@@ -102,6 +102,31 @@ SensorConfig rtk_gnss_compass() {
   return c;
 }
 
+/// An optical motion-capture system of a model basin (infrared cameras tracking reflective
+/// markers on the hull): position and heading from the tracked rigid body, their rates from its
+/// successive poses. Sources and choices in docs/model.md ("Sensor presets").
+SensorConfig motion_capture() {
+  SensorConfig c;
+  c.enabled = true;
+  for (SensorChannelConfig* ch : {&c.gnss, &c.heading, &c.velocity, &c.yaw_rate}) {
+    ch->rate = 100.0;    // frames per second: our choice, a usual camera rate
+    ch->latency = 0.01;  // one frame from exposure to the controller: our choice
+  }
+  c.gnss.noise_sd = 0.002;             // the dynamic error bound cited: 2 mm per axis
+  c.heading.noise_sd = 0.2 * kDegree;  // sqrt(2) 2 mm over markers 0.8 m apart: 0.0035 rad
+  c.velocity.noise_sd = 0.01;          // positions differenced over 0.3 s: sqrt(2) 2 mm / 0.3 s
+  c.yaw_rate.noise_sd = 0.015;         // headings differenced over 0.3 s: sqrt(2) 0.0035 / 0.3
+  return c;
+}
+
+/// The same with markers hidden from the cameras: 5 % of the frames lost on every channel.
+SensorConfig motion_capture_dropouts() {
+  SensorConfig c = motion_capture();
+  for (SensorChannelConfig* ch : {&c.gnss, &c.heading, &c.velocity, &c.yaw_rate})
+    ch->dropout_probability = 0.05;
+  return c;
+}
+
 SensorConfig perfect_enabled() {
   SensorConfig c;
   c.enabled = true;
@@ -120,6 +145,12 @@ const std::vector<SensorPreset>& sensor_presets() {
        gnss_compass()},
       {"rtk-gnss-compass", "gnss-compass with an RTK position fix: 0.02 m per axis",
        rtk_gnss_compass()},
+      {"motion-capture",
+       "optical motion capture of a model basin at 100 Hz, 0.01 s latency: position 2 mm per "
+       "axis, heading 0.2 deg, velocity 0.01 m/s, yaw rate 0.015 rad/s",
+       motion_capture()},
+      {"motion-capture-dropouts", "motion-capture with 5 % of the frames lost on every channel",
+       motion_capture_dropouts()},
   };
   return presets;
 }

@@ -156,6 +156,11 @@ ClosedLoop::ClosedLoop(const LoopConfig& cfg, const PlantTruth& truth, const Ves
     progress_.emplace(poly->waypoints(), ctx.route.acceptance_radius);
   if (progress_) result_.waypoints.resize(progress_->visits().size());  // finish() copies into it
   stop_at_end_ = progress_ && ctx.route.stop_at_end;
+  try {  // the controllers have built the same profile; one they refused leaves u_d
+    path_speed_.emplace(ctx.path, ctx.route, ctx.u_d, ctx.speed, ctx.nominal, ctx.limits);
+  } catch (const std::invalid_argument&) {
+    path_speed_.reset();
+  }
   if (stop_at_end_) fault_ring_.assign(static_cast<std::size_t>((n_ + 1) / 5 + 2), 0);
   last_x_ = state_.x;
   last_y_ = state_.y;
@@ -286,7 +291,8 @@ bool ClosedLoop::step() {
     x_e = truth_frame.x_e;
     y_e = truth_frame.y_e;
   }
-  metrics_.add(t, x_e, y_e, cmd, applied, limited);
+  const double u_path = path_speed_ ? path_speed_->at(g.theta).u_d : controller_.context().u_d;
+  metrics_.add(t, x_e, y_e, cmd, applied, limited, s.u, u_path);
   distance_ += std::hypot(s.x - last_x_, s.y - last_y_);
   last_x_ = s.x;
   last_y_ = s.y;

@@ -14,6 +14,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,6 +36,21 @@ struct FieldVessel {
   /// Remark 1's deviation of the true plant from the nominal model, for the 3-DOF presets
   /// (vessel.deviation of each case); none for the Otter, whose unmodelled part is its 6 DOF.
   std::optional<ModelDeviation> deviation;
+  /// The sensor sets it is measured with, one per value of the sensors axis: "perfect" (the
+  /// truth, no sensors section) or a sensor preset, each with the navigation filter's default.
+  std::vector<std::string> sensors = {"perfect"};
+};
+
+/// A current of the battery, scaled to each vessel's nominal speed U: none, a constant one of
+/// speed_fraction U, or a Gauss-Markov one around speed_fraction U (speed_std_fraction U, a
+/// direction spread of direction_std_deg, time constant T); it flows across the path's tangent
+/// at the start point, towards its starboard side (docs/field.md).
+struct FieldCurrent {
+  std::string name;                 ///< its name in the reports
+  double speed_fraction = 0.0;      ///< mean speed over the vessel's nominal speed; 0: none
+  double speed_std_fraction = 0.0;  ///< Gauss-Markov: stationary sigma of the speed over U
+  double direction_std_deg = 0.0;   ///< Gauss-Markov: stationary sigma of the direction
+  double time_constant = 0.0;       ///< s; > 0: Gauss-Markov (a varying current)
 };
 
 /// A path of the battery: a scenario `path` section, and the distance sailed along it (besides
@@ -57,12 +73,24 @@ struct FieldDisturbance {
 };
 
 /// The axes of the grid, in the order of FieldCase::at. The first five form the full factorial
-/// (the last of them varies fastest); motion and speed are cycled over it (docs/field.md).
-enum class FieldAxis : std::size_t { vessel, path, offset, heading, disturbance, motion, speed };
-inline constexpr std::size_t kFieldAxes = 7;
+/// (the last of them varies fastest); motion, speed, sensors and current are cycled over it
+/// (docs/field.md).
+enum class FieldAxis : std::size_t {
+  vessel,
+  path,
+  offset,
+  heading,
+  disturbance,
+  motion,
+  speed,
+  sensors,
+  current
+};
+inline constexpr std::size_t kFieldAxes = 9;
 inline constexpr std::size_t kFieldFactorialAxes = 5;
 
-/// "vessel", "path", "offset", "heading", "disturbance", "motion", "speed".
+/// "vessel", "path", "offset", "heading", "disturbance", "motion", "speed", "sensors",
+/// "current".
 const char* field_axis_name(FieldAxis axis);
 
 /// A battery, read and validated (read_field_spec()).
@@ -79,15 +107,20 @@ struct FieldSpec {
   std::vector<FieldDisturbance> disturbances;  ///< the disturbance axis
   std::vector<std::string> motions;    ///< "rest" (u = 0) and "cruising" (u = the case's speed)
   std::vector<double> speed_factors;   ///< times the vessel's nominal speed
+  std::vector<FieldCurrent> currents;  ///< the current axis
   double reference_tau_u_max = 400.0;  ///< the surge limit the disturbances are written for (N)
   double reference_tau_r_max = 200.0;  ///< the yaw limit the disturbances are written for (N m)
   double margin_time_constants = 5.0;  ///< duration margin, in surge time constants m11 / d11
-  FeasibilityThresholds feasibility;   ///< the feasibility check's thresholds
+  /// The feasibility check's thresholds: the whole of each limit, no bound on the sideslip.
+  FeasibilityThresholds feasibility{1.0, std::numeric_limits<double>::infinity()};
 
   /// The number of values on an axis.
   std::size_t axis_size(FieldAxis axis) const;
-  /// The text of value `i` of an axis, as runs.csv and the reports show it.
+  /// The text of value `i` of an axis, as the reports' axis lists show it (the sensors axis:
+  /// its presets over the vessels, "rtk-gnss-compass/motion-capture").
   std::string axis_value(FieldAxis axis, std::size_t i) const;
+  /// The value of a case on an axis, as runs.csv shows it (the sensors axis: the vessel's set).
+  std::string case_value(FieldAxis axis, const std::array<std::size_t, kFieldAxes>& at) const;
 };
 
 /// Reads the battery (a file or a shipped name) and its `field` section, and checks the scenario
@@ -101,8 +134,9 @@ FieldSpec read_field_spec(const std::string& battery, const std::vector<std::str
 std::uint64_t field_grid_size(const FieldSpec& spec);
 
 /// The value index on every axis of case `index` (< field_grid_size()): the factorial axes in
-/// mixed radix, the last varying fastest; motion and speed together cycle with the sum of the
-/// factorial indices, k = (sum) mod (motions x speeds), motion = k / speeds, speed = k % speeds.
+/// mixed radix, the last varying fastest; motion and speed together cycle with the sum s of the
+/// factorial indices, k = s mod (motions x speeds), motion = k / speeds, speed = k % speeds; the
+/// sensors with s mod sensors, the current with the weighted sum sum_a (a + 1) i_a mod currents.
 std::array<std::size_t, kFieldAxes> field_axis_indices(const FieldSpec& spec, std::uint64_t index);
 
 /// The cases of `--stride K`, in increasing order: every case whose hash h(i) (SplitMix64 of
@@ -118,8 +152,9 @@ struct FieldCase {
   double duration = 0.0;                     ///< s
   VesselState start;                         ///< the initial state
   double kappa_max = 0.0;                    ///< largest |curvature| of the path sailed (1/m)
+  double water_speed = 0.0;  ///< speed through the water of the steady state: u_d + largest V_c
   std::vector<std::string> overrides;        ///< the case's keys, then spec.overrides
-  SteadyDemand demand;                       ///< steady inputs at u_d on kappa_max (feasibility)
+  SteadyDemand demand;  ///< steady inputs at water_speed, turning at kappa_max u_d (feasibility)
   std::vector<std::string> infeasible;       ///< why the case is not run; empty: feasible
   /// Whether the case passed the feasibility check (and so is run).
   bool feasible() const { return infeasible.empty(); }
@@ -134,16 +169,28 @@ Scenario field_case_scenario(const FieldSpec& spec, const FieldCase& c);
 
 /// The success criterion of a run (docs/field.md, "Success").
 struct FieldCriteria {
-  double max_rms_ye_tail = 0.1;          ///< m: RMS of y_e over the last 20 %
+  double max_rms_ye_tail = 0.1;         ///< m: truth RMS of y_e over the last 20 %
+  double max_rms_ye_tail_coarse = 0.3;  ///< m: the same with the coarse_sensors
+  std::vector<std::string> coarse_sensors = {"gnss-compass"};  ///< metre-level position fixes
   double max_chatter = 0.01;             ///< chatter_tau_u and chatter_tau_r
   double max_saturated_fraction = 0.05;  ///< of each input over the last 20 %
+  double max_speed_error = 0.15;         ///< |mean_u_tail / mean_u_d_tail - 1| (progress)
+  double max_activity = 0.1;             ///< 1/s: activity_tau_u and activity_tau_r
+  /// The bound on rms_ye_tail of a run measured with `sensors`.
+  double rms_bound(const std::string& sensors) const;
 };
 
+/// The criteria names of field_failures(), in its order.
+const std::vector<std::string>& field_criteria_names();
+
 /// The criteria a run fails, in a fixed order: "status" (it did not end ok), "faults" (the
-/// controller returned its safe command in some period), "rms_ye_tail", "chatter_tau_u",
-/// "chatter_tau_r", "saturated_fraction_tail_tau_u", "saturated_fraction_tail_tau_r" (each bound
-/// is strict; a missing value fails). Empty: the run succeeded.
-std::vector<std::string> field_failures(const EvaluationRow& row, const FieldCriteria& c = {});
+/// controller or the navigation filter faulted in some period), "rms_ye_tail" (below the bound
+/// of `sensors`), "chatter_tau_u", "chatter_tau_r", "saturated_fraction_tail_tau_u",
+/// "saturated_fraction_tail_tau_r", "progress" (the tail's mean surge speed within
+/// max_speed_error of the path's), "activity_tau_u", "activity_tau_r" (each bound is strict; a
+/// missing value fails). Empty: the run succeeded.
+std::vector<std::string> field_failures(const EvaluationRow& row, const FieldCriteria& c = {},
+                                        const std::string& sensors = "perfect");
 
 /// What `coxswain field` runs.
 struct FieldOptions {

@@ -43,6 +43,17 @@ struct Metrics {
   /// limits every period, 0 for any smooth input (docs/outputs.md).
   double chatter_tau_u = 0.0;
   double chatter_tau_r = 0.0;  ///< the same for tau_r
+  /// Activity of each input over the last 20 % of the run: the total variation of the applied
+  /// input there over the tail's duration and over the limit range (max - min; the Otter's box
+  /// is its achievable range on each axis), in 1/s. 0.1 is one sweep of the whole range every
+  /// ten seconds (docs/outputs.md).
+  double activity_tau_u = 0.0;
+  double activity_tau_r = 0.0;  ///< the same for tau_r (1/s)
+  /// The mean true surge speed over the last 20 % of the run (m/s), and the mean of the speed the
+  /// path asks for at the controller's path variable there (u_d, or the speed profile of a
+  /// waypoint path, guidance/speed_profile.hpp); NaN when no speeds were given.
+  double mean_u_tail = std::numeric_limits<double>::quiet_NaN();
+  double mean_u_d_tail = std::numeric_limits<double>::quiet_NaN();  ///< (m/s)
   /// The navigation filter's estimate against the truth, over every period (NaN without the
   /// filter, null in summary.json): RMS of the position error's length (m), of the heading
   /// error (deg), and the samples its innovation gate rejected (docs/navigation.md).
@@ -87,8 +98,11 @@ class MetricsAccumulator {
         h_(h),
         chatter_step_u_(kChatterStepFraction * (limits.tau_u_max - limits.tau_u_min)),
         chatter_step_r_(kChatterStepFraction * (limits.tau_r_max - limits.tau_r_min)),
+        range_u_(limits.tau_u_max - limits.tau_u_min),
+        range_r_(limits.tau_r_max - limits.tau_r_min),
         ring_ye_(static_cast<std::size_t>(std::max(0L, cfg.tail_ring))),
-        ring_sat_(static_cast<std::size_t>(std::max(0L, cfg.tail_ring))) {}
+        ring_sat_(static_cast<std::size_t>(std::max(0L, cfg.tail_ring))),
+        ring_motion_(static_cast<std::size_t>(std::max(0L, cfg.tail_ring))) {}
   /// One period: the errors, the command and the input that acted. A period counts as saturated
   /// where `cmd` differs from `limited`, the command brought into the limits (eq. 6's box, or a
   /// thruster vessel's achievable set); the 5-argument form takes limited = applied, true for
@@ -98,7 +112,13 @@ class MetricsAccumulator {
   }
   /// One period, with `limited` the command brought into the limits (see the 5-argument form).
   void add(double t, double x_e, double y_e, const Wrench& cmd, const Wrench& applied,
-           const Wrench& limited);
+           const Wrench& limited) {
+    add(t, x_e, y_e, cmd, applied, limited, kNoSpeed, kNoSpeed);
+  }
+  /// One period with the true surge speed u and the speed the path asks for u_d (m/s): the
+  /// tail's mean_u_tail and mean_u_d_tail.
+  void add(double t, double x_e, double y_e, const Wrench& cmd, const Wrench& applied,
+           const Wrench& limited, double u, double u_d);
   /// Finishes the tail and saturation statistics.
   Metrics result() const;
 
@@ -115,6 +135,10 @@ class MetricsAccumulator {
   double chatter_step_u_, chatter_step_r_;
   Wrench prev_delta_{};
   long chatter_u_ = 0, chatter_r_ = 0;
+  // Activity and progress over the tail: the ranges, the tail's TV and sums of u and u_d.
+  static constexpr double kNoSpeed = std::numeric_limits<double>::quiet_NaN();
+  double range_u_, range_r_;
+  double tail_tv_u_ = 0.0, tail_tv_r_ = 0.0, tail_u_ = 0.0, tail_u_d_ = 0.0;
   double last_out_xe_ = -1.0, last_out_ye_ = -1.0;  // last time outside the band
   // Running peaks and the last time |e| exceeded 5 % of the running peak. Exact for the final
   // peak: every sample before the peak's time is earlier than the peak, which itself exceeds.
@@ -124,6 +148,10 @@ class MetricsAccumulator {
   // tail_ring > 0: the last periods' |y_e| and saturation flags (bit 0 tau_u, bit 1 tau_r).
   std::vector<double> ring_ye_;
   std::vector<unsigned char> ring_sat_;
+  struct MotionSample {
+    double tau_u, tau_r, u, u_d;  // the applied input, the surge speed and the path's speed
+  };
+  std::vector<MotionSample> ring_motion_;
 };
 
 }  // namespace coxswain

@@ -160,6 +160,9 @@ class ClosedLoop {
   Recorder* recorder_;
   RunMonitor* monitor_;
   MetricsAccumulator metrics_;
+  // The speed the path asks for (the metrics' mean_u_d_tail), from the controller's context,
+  // whatever the controller itself commands: u_d, or a waypoint path's speed profile.
+  std::optional<SpeedProfile> path_speed_;
   SensorModel sensors_;  // truth -> what the controller sees
   std::size_t sensor_column_;
   std::optional<NavigationFilter> navigation_;  // sensors -> estimate -> controller

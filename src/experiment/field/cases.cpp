@@ -47,6 +47,21 @@ std::string disturbance_yaml(const FieldSpec& spec, const FieldDisturbance& d,
          ", r: " + signal_yaml(base.r, d.constant.r, fr) + "}";
 }
 
+/// The current section of `c` for a vessel of nominal speed `nominal`, flowing towards
+/// `direction` (rad from north); seeded with the case. Empty for no current.
+std::string current_yaml(const FieldCurrent& c, double nominal, double direction,
+                         std::uint64_t seed) {
+  if (c.speed_fraction == 0.0 && c.time_constant == 0.0) return "";
+  std::string out = "{speed: " + format_double(c.speed_fraction * nominal) +
+                    ", direction_deg: " + format_double(direction / kDeg);
+  if (c.time_constant > 0.0)
+    out += ", variation: {time_constant: " + format_double(c.time_constant) +
+           ", speed_std: " + format_double(c.speed_std_fraction * nominal) +
+           ", direction_std_deg: " + format_double(c.direction_std_deg) +
+           ", seed: " + std::to_string(seed) + "}";
+  return out + "}";
+}
+
 /// The range of the path variable a run may sail through from theta0: a polyline whole, other
 /// paths over `distance` ahead (|p'| >= 1 for every other type, so theta covers the distance),
 /// but no more than one period of their curvature: a line's is constant, a circle's repeats
@@ -76,13 +91,18 @@ std::uint64_t field_grid_size(const FieldSpec& spec) {
 
 std::array<std::size_t, kFieldAxes> field_axis_indices(const FieldSpec& spec, std::uint64_t index) {
   std::array<std::size_t, kFieldAxes> at{};
-  std::uint64_t rest = index, sum = 0;
+  std::uint64_t rest = index, sum = 0, weighted = 0;
   for (std::size_t a = kFieldFactorialAxes; a-- > 0;) {
     const std::uint64_t k = spec.axis_size(static_cast<FieldAxis>(a));
     at[a] = static_cast<std::size_t>(rest % k);
     rest /= k;
     sum += at[a];
+    weighted += (a + 1) * at[a];
   }
+  at[static_cast<std::size_t>(FieldAxis::sensors)] =
+      static_cast<std::size_t>(sum % spec.axis_size(FieldAxis::sensors));
+  at[static_cast<std::size_t>(FieldAxis::current)] =
+      static_cast<std::size_t>(weighted % spec.axis_size(FieldAxis::current));
   const std::uint64_t speeds = spec.speed_factors.size();
   const std::uint64_t cycle = (sum % (spec.motions.size() * speeds));
   at[static_cast<std::size_t>(FieldAxis::motion)] = static_cast<std::size_t>(cycle / speeds);
@@ -182,6 +202,8 @@ FieldCase FieldCaseBuilder::build(std::uint64_t index) const {
   const double duration = std::ceil(converge / (1.0 - kFieldTailFraction));
 
   const FieldDisturbance& dist = spec_.disturbances[at(FieldAxis::disturbance)];
+  const std::string& sensors = vessel.sensors[at(FieldAxis::sensors)];
+  const FieldCurrent& current = spec_.currents[at(FieldAxis::current)];
   c.overrides = {"vessel.preset=" + vessel.preset,
                  "path=" + fpath.section,
                  "controller.u_d=" + format_double(speed),
@@ -198,6 +220,15 @@ FieldCase FieldCaseBuilder::build(std::uint64_t index) const {
          {std::pair{"k_u", vessel.deviation->k_u}, std::pair{"k_v", vessel.deviation->k_v},
           std::pair{"k_r", vessel.deviation->k_r}})
       c.overrides.push_back(std::string("vessel.deviation.") + key + "=" + format_double(k));
+  // The sensors (the navigation filter at its default, ekf with a sensors section), seeded with
+  // the case; the current across the path's tangent at the start point, towards its starboard.
+  if (sensors != "perfect") {
+    c.overrides.push_back("sensors.preset=" + sensors);
+    c.overrides.push_back("sensors.seed=" + std::to_string(index + 1));
+  }
+  const std::string cur =
+      current_yaml(current, vessel.nominal_speed, wrap_to_pi(chi + kPi / 2.0), index + 1);
+  if (!cur.empty()) c.overrides.push_back("environment.current=" + cur);
   c.overrides.insert(c.overrides.end(), spec_.overrides.begin(), spec_.overrides.end());
 
   const Scenario s = load_scenario_text(spec_.text, spec_.source, c.overrides);
@@ -212,7 +243,14 @@ FieldCase FieldCaseBuilder::build(std::uint64_t index) const {
   c.kappa_max = max_curvature(s.path, lo, hi, std::max(0.25, (hi - lo) / 1e6));
   const BodyForce bound{s.truth.disturbance.u.bound(), s.truth.disturbance.v.bound(),
                         s.truth.disturbance.r.bound()};
-  c.demand = plant_steady_demand(s, c.speed, c.kappa_max, bound);
+  // In a current the hull meets the water at up to u_d + V_c (heading into its largest speed)
+  // while it turns at the path's rate r = kappa_max u_d: the steady turn at that speed through
+  // the water, of curvature kappa_max u_d / (u_d + V_c).
+  const CurrentSpec& cs = s.truth.current;
+  const double v_c = cs.varying() ? cs.variation.speed_max : cs.mean.speed;
+  c.water_speed = c.speed + v_c;
+  c.demand =
+      plant_steady_demand(s, c.water_speed, c.kappa_max * c.speed / c.water_speed, bound);
   c.infeasible = plant_steady_shortfalls(s, c.demand, spec_.feasibility);
   return c;
 }

@@ -23,7 +23,8 @@ using detail::format_double;
 using nlohmann::ordered_json;
 
 /// The metrics whose median and 90th percentile the reports give.
-const char* const kSummaryMetrics[] = {"iea_ye", "settling_time_ye", "tv_tau_u", "tv_tau_r"};
+const char* const kSummaryMetrics[] = {"iea_ye",   "settling_time_ye", "tv_tau_u",
+                                       "tv_tau_r", "activity_tau_u",   "activity_tau_r"};
 
 /// The breakdowns of the success rate: the axes, and the path type beside the path.
 struct Breakdown {
@@ -52,7 +53,23 @@ std::vector<Breakdown> breakdowns(const FieldSpec& spec) {
   types.value_of = [type_of_path](const FieldCase& c) {
     return type_of_path[c.at[static_cast<std::size_t>(FieldAxis::path)]];
   };
+  // The sensors by the set each vessel is measured with (the model basins' apart).
+  Breakdown sensors;
+  sensors.name = "sensors";
+  std::vector<std::vector<std::size_t>> set_of(spec.vessels.size());
+  for (std::size_t v = 0; v < spec.vessels.size(); ++v)
+    for (const auto& name : spec.vessels[v].sensors) {
+      auto it = std::find(sensors.values.begin(), sensors.values.end(), name);
+      if (it == sensors.values.end()) it = sensors.values.insert(sensors.values.end(), name);
+      set_of[v].push_back(static_cast<std::size_t>(it - sensors.values.begin()));
+    }
+  sensors.value_of = [set_of](const FieldCase& c) {
+    return set_of[c.at[static_cast<std::size_t>(FieldAxis::vessel)]]
+                 [c.at[static_cast<std::size_t>(FieldAxis::sensors)]];
+  };
   out.push_back(axis(FieldAxis::vessel));
+  out.push_back(std::move(sensors));
+  out.push_back(axis(FieldAxis::current));
   out.push_back(std::move(types));
   for (FieldAxis a : {FieldAxis::path, FieldAxis::offset, FieldAxis::disturbance,
                       FieldAxis::heading, FieldAxis::motion, FieldAxis::speed})
@@ -88,9 +105,7 @@ struct Group {
 Group group_of(const FieldResult& r, std::size_t k, const std::vector<Breakdown>& bds) {
   Group g;
   for (const auto& b : bds) g.by.emplace_back(b.values.size());
-  for (const char* c : {"status", "faults", "rms_ye_tail", "chatter_tau_u", "chatter_tau_r",
-                        "saturated_fraction_tail_tau_u", "saturated_fraction_tail_tau_r"})
-    g.failed_criteria.emplace_back(c, 0);
+  for (const auto& c : field_criteria_names()) g.failed_criteria.emplace_back(c, 0);
   g.metrics.resize(std::size(kSummaryMetrics));
   const std::size_t nk = r.controllers.size();
   for (std::size_t i = 0; i < r.cases.size(); ++i) {
@@ -150,8 +165,7 @@ std::string shell_word(const std::string& s) {
 ordered_json case_values(const FieldSpec& spec, const FieldCase& c) {
   ordered_json j;
   for (std::size_t a = 0; a < kFieldAxes; ++a)
-    j[field_axis_name(static_cast<FieldAxis>(a))] =
-        spec.axis_value(static_cast<FieldAxis>(a), c.at[a]);
+    j[field_axis_name(static_cast<FieldAxis>(a))] = spec.case_value(static_cast<FieldAxis>(a), c.at);
   j["path_type"] = spec.paths[c.at[static_cast<std::size_t>(FieldAxis::path)]].type;
   j["u_d"] = c.speed;
   j["duration"] = c.duration;
@@ -159,10 +173,11 @@ ordered_json case_values(const FieldSpec& spec, const FieldCase& c) {
 }
 
 std::string case_text(const FieldSpec& spec, const FieldCase& c) {
-  auto v = [&](FieldAxis a) { return spec.axis_value(a, c.at[static_cast<std::size_t>(a)]); };
+  auto v = [&](FieldAxis a) { return spec.case_value(a, c.at); };
   return v(FieldAxis::vessel) + ", " + v(FieldAxis::path) + ", " + v(FieldAxis::offset) + " m, " +
          v(FieldAxis::heading) + " deg, " + v(FieldAxis::disturbance) + ", " +
-         v(FieldAxis::motion) + ", " + v(FieldAxis::speed) + "x";
+         v(FieldAxis::motion) + ", " + v(FieldAxis::speed) + "x, " + v(FieldAxis::sensors) +
+         ", current " + v(FieldAxis::current);
 }
 
 std::string join(const std::vector<std::string>& v, const char* sep) {
@@ -188,7 +203,7 @@ std::string csv_of(const FieldResult& r) {
       const FieldRun& run = r.runs[i * nk + k];
       f.assign({std::to_string(c.index)});
       for (std::size_t a = 0; a < kFieldAxes; ++a)
-        f.push_back(r.spec.axis_value(static_cast<FieldAxis>(a), c.at[a]));
+        f.push_back(r.spec.case_value(static_cast<FieldAxis>(a), c.at));
       f.push_back(r.spec.paths[c.at[static_cast<std::size_t>(FieldAxis::path)]].type);
       f.push_back(format_double(c.speed));
       f.push_back(format_double(c.duration));
@@ -243,11 +258,14 @@ void field_report(FieldResult& r) {
                     {"feasible", feasible},         {"infeasible", r.cases.size() - feasible},
                     {"complete", r.complete}};
   j["criteria"] = {{"max_rms_ye_tail", r.criteria.max_rms_ye_tail},
+                   {"max_rms_ye_tail_coarse", r.criteria.max_rms_ye_tail_coarse},
+                   {"coarse_sensors", r.criteria.coarse_sensors},
                    {"max_chatter", r.criteria.max_chatter},
                    {"max_saturated_fraction_tail", r.criteria.max_saturated_fraction},
+                   {"max_speed_error", r.criteria.max_speed_error},
+                   {"max_activity", r.criteria.max_activity},
                    {"tail_fraction", kFieldTailFraction}};
-  j["feasibility"] = {{"thrust_fraction", spec.feasibility.thrust_fraction},
-                      {"max_sideslip", spec.feasibility.max_sideslip}};
+  j["feasibility"] = {{"thrust_fraction", spec.feasibility.thrust_fraction}};
   ordered_json axes;
   for (std::size_t a = 0; a < kFieldAxes; ++a) {
     ordered_json values = ordered_json::array();
@@ -317,14 +335,22 @@ void field_report(FieldResult& r) {
      << join(r.labels, ", ") << ", " << (r.cases.size() - feasible)
      << " infeasible (listed at the end, not run).";
   if (!spec.overrides.empty()) md << " Overrides: `" << join(spec.overrides, "`, `") << "`.";
-  md << "\n\nA run succeeds when it ends ok without a controller fault, with RMS(y_e) < "
-     << format_double(r.criteria.max_rms_ye_tail) << " m and each input saturated in less than "
+  md << "\n\nA run succeeds when it ends ok without a controller or filter fault and, over the "
+        "last 20 % of the run, with the true RMS(y_e) < "
+     << format_double(r.criteria.max_rms_ye_tail) << " m (< "
+     << format_double(r.criteria.max_rms_ye_tail_coarse) << " m with "
+     << join(r.criteria.coarse_sensors, ", ")
+     << "), each input saturated in less than "
      << format_double(100 * r.criteria.max_saturated_fraction)
-     << " % of the periods over the last 20 % of the run, and chatter_tau_u, chatter_tau_r < "
+     << " % of the periods, the mean surge speed within "
+     << format_double(100 * r.criteria.max_speed_error)
+     << " % of the path's, activity_tau_u, activity_tau_r < "
+     << format_double(r.criteria.max_activity) << " 1/s, and chatter_tau_u, chatter_tau_r < "
      << format_double(100 * r.criteria.max_chatter) << " % (docs/field.md).\n\n";
   md << "| controller | succeeded | IEA(y_e) median | p90 | settling time median | p90 | "
-        "TV(tau_u) median | p90 | TV(tau_r) median | p90 |\n"
-        "|---|---|---|---|---|---|---|---|---|---|\n";
+        "TV(tau_u) median | p90 | TV(tau_r) median | p90 | activity(tau_u) median | p90 | "
+        "activity(tau_r) median | p90 |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t k = 0; k < groups.size(); ++k) {
     md << "| " << r.labels[k] << " | " << rate_text(groups[k].total);
     for (std::size_t m = 0; m < std::size(kSummaryMetrics); ++m)
@@ -333,7 +359,7 @@ void field_report(FieldResult& r) {
     md << " |\n";
   }
   md << "\nIEA in m s, settling time (|y_e| below output.settling_band until the end) in s, TV in "
-        "N and N m; over the runs that ended ok.\n";
+        "N and N m, activity in 1/s; over the runs that ended ok.\n";
   for (std::size_t b = 0; b < bds.size(); ++b) {
     md << "\n## Success by " << bds[b].name << "\n\n| " << bds[b].name << " |";
     for (const auto& l : r.labels) md << " " << l << " |";
@@ -359,7 +385,8 @@ void field_report(FieldResult& r) {
   for (std::size_t k = 0; k < groups.size(); ++k) {
     md << "\n## Failed cases: " << r.labels[k] << " (" << groups[k].failed.size() << ")\n\n";
     if (groups[k].failed.empty()) continue;
-    md << "| case | vessel, path, offset, heading, disturbance, motion, speed | failed | rerun |\n"
+    md << "| case | vessel, path, offset, heading, disturbance, motion, speed, sensors, current "
+          "| failed | rerun |\n"
           "|---|---|---|---|\n";
     for (const FieldRun* run : groups[k].failed)
       md << "| " << run->case_index << " | " << case_text(spec, case_at(*run)) << " | "
@@ -368,7 +395,8 @@ void field_report(FieldResult& r) {
   }
   md << "\n## Infeasible cases (" << (r.cases.size() - feasible) << ")\n\n";
   if (feasible < r.cases.size()) {
-    md << "| case | vessel, path, offset, heading, disturbance, motion, speed | why |\n"
+    md << "| case | vessel, path, offset, heading, disturbance, motion, speed, sensors, current "
+          "| why |\n"
           "|---|---|---|\n";
     for (const auto& c : r.cases)
       if (!c.feasible())

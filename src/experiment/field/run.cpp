@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <exception>
 #include <thread>
 
@@ -105,18 +106,44 @@ std::vector<std::string> field_controllers(const std::vector<std::string>& names
   return out;
 }
 
-std::vector<std::string> field_failures(const EvaluationRow& row, const FieldCriteria& c) {
+double FieldCriteria::rms_bound(const std::string& sensors) const {
+  const bool coarse =
+      std::find(coarse_sensors.begin(), coarse_sensors.end(), sensors) != coarse_sensors.end();
+  return coarse ? max_rms_ye_tail_coarse : max_rms_ye_tail;
+}
+
+const std::vector<std::string>& field_criteria_names() {
+  static const std::vector<std::string> names = {"status",
+                                                 "faults",
+                                                 "rms_ye_tail",
+                                                 "chatter_tau_u",
+                                                 "chatter_tau_r",
+                                                 "saturated_fraction_tail_tau_u",
+                                                 "saturated_fraction_tail_tau_r",
+                                                 "progress",
+                                                 "activity_tau_u",
+                                                 "activity_tau_r"};
+  return names;
+}
+
+std::vector<std::string> field_failures(const EvaluationRow& row, const FieldCriteria& c,
+                                        const std::string& sensors) {
   if (row.status != EvaluationStatus::ok) return {"status"};
   std::vector<std::string> out;
   if (row.fault_periods > 0) out.emplace_back("faults");
   auto below = [&](const char* metric, double bound) {
     if (!(row.metric(metric) < bound)) out.emplace_back(metric);
   };
-  below("rms_ye_tail", c.max_rms_ye_tail);
+  below("rms_ye_tail", c.rms_bound(sensors));
   below("chatter_tau_u", c.max_chatter);
   below("chatter_tau_r", c.max_chatter);
   below("saturated_fraction_tail_tau_u", c.max_saturated_fraction);
   below("saturated_fraction_tail_tau_r", c.max_saturated_fraction);
+  // Progress: the tail's mean surge speed within max_speed_error of the path's (NaN fails).
+  const double u = row.metric("mean_u_tail"), u_d = row.metric("mean_u_d_tail");
+  if (!(std::abs(u - u_d) < c.max_speed_error * u_d)) out.emplace_back("progress");
+  below("activity_tau_u", c.max_activity);
+  below("activity_tau_r", c.max_activity);
   return out;
 }
 
@@ -162,7 +189,9 @@ FieldResult run_field(const FieldOptions& opt) {
     FieldRun& run = r.runs[run_of_variant[v]];
     run.row = std::move(rows[v]);
     if (run.row.status == EvaluationStatus::not_run) r.complete = false;
-    run.failures = field_failures(run.row, r.criteria);
+    const FieldCase& c = r.cases[run_of_variant[v] / r.controllers.size()];
+    run.failures =
+        field_failures(run.row, r.criteria, r.spec.case_value(FieldAxis::sensors, c.at));
   }
   detail::field_report(r);
   if (!r.complete || opt.out_dir.empty() || (t && t->rank() != 0)) return r;

@@ -12,6 +12,7 @@
 #include "coxswain/environment/disturbance.hpp"
 #include "coxswain/experiment/field.hpp"
 #include "coxswain/experiment/run.hpp"
+#include "coxswain/sensor/sensor_config.hpp"
 
 namespace coxswain {
 namespace {
@@ -135,7 +136,36 @@ void read_vessels(MapReader& f, FieldSpec& spec) {
                   vessel.deviation = dev;
                 }
               }
+              if (v.has("sensors")) {
+                const YAML::Node list = v.node("sensors");
+                vessel.sensors.clear();
+                if (non_empty_list(list, kp + ".sensors",
+                                   "sensor sets (perfect or a sensor preset)", ctx))
+                  for (std::size_t i = 0; i < list.size(); ++i) {
+                    const std::string name = list[i].IsScalar() ? list[i].Scalar() : "";
+                    const std::string ip = kp + ".sensors." + std::to_string(i);
+                    if (name != "perfect" && !find_sensor_preset(name)) {
+                      std::string all;
+                      for (const auto& sp : sensor_presets())
+                        all += (all.empty() ? "" : ", ") + std::string(sp.name);
+                      ctx.error(list[i], ip,
+                                "found " + describe_node(list[i]) + ", expected a sensor preset (" +
+                                    all + ")");
+                    } else if (std::find(vessel.sensors.begin(), vessel.sensors.end(), name) !=
+                               vessel.sensors.end()) {
+                      ctx.error(list[i], ip, "the sensor set '" + name + "' is listed twice");
+                    } else {
+                      vessel.sensors.push_back(name);
+                    }
+                  }
+              }
               v.finish();
+              if (!spec.vessels.empty() &&
+                  vessel.sensors.size() != spec.vessels.front().sensors.size())
+                ctx.error(v.key_node("sensors").IsDefined() ? v.node("sensors") : e,
+                          kp + ".sensors",
+                          "expected " + std::to_string(spec.vessels.front().sensors.size()) +
+                              " sensor sets, as the first vessel (one per value of the axis)");
               if (unique_name(vessel.preset, seen, preset, kp + ".preset", ctx))
                 spec.vessels.push_back(vessel);
             });
@@ -260,6 +290,38 @@ void read_motions(MapReader& f, FieldSpec& spec) {
             });
 }
 
+void read_currents(MapReader& f, FieldSpec& spec) {
+  ReadContext& ctx = f.context();
+  if (!f.has("currents")) {
+    spec.currents.push_back({"none"});
+    return;
+  }
+  read_list(f, "currents", "currents {name, speed, speed_std, direction_std_deg, time_constant}",
+            "{name, speed: fraction of the nominal speed, ...}",
+            [&](const YAML::Node& e, const std::string& kp, std::set<std::string>& seen) {
+              MapReader c(e, kp, ctx);
+              FieldCurrent cur;
+              c.text("name", cur.name, "name of the current in the reports");
+              c.number("speed", cur.speed_fraction, Range::nonnegative(), "-",
+                       "mean current speed over the vessel's nominal speed");
+              c.number("speed_std", cur.speed_std_fraction, Range::nonnegative(), "-",
+                       "Gauss-Markov: sigma of the speed over the vessel's nominal speed");
+              c.number("direction_std_deg", cur.direction_std_deg, Range::nonnegative(), "deg",
+                       "Gauss-Markov: sigma of the direction");
+              c.number("time_constant", cur.time_constant, Range::nonnegative(), "s",
+                       "Gauss-Markov time constant (0: a constant current)");
+              c.finish();
+              if (cur.time_constant == 0.0 &&
+                  (cur.speed_std_fraction > 0.0 || cur.direction_std_deg > 0.0))
+                ctx.error(e, kp + ".time_constant",
+                          "a varying current (speed_std or direction_std_deg > 0) needs a "
+                          "time_constant > 0 (s)");
+              if (unique_name(cur.name, seen, c.key_node("name").IsDefined() ? c.node("name") : e,
+                              kp + ".name", ctx))
+                spec.currents.push_back(cur);
+            });
+}
+
 /// Checks each path section with the loader (path=... as an override on the battery's scenario),
 /// reporting its problems at the path's entry in the battery.
 void check_paths(const FieldSpec& spec, const std::vector<YAML::Node>& nodes,
@@ -291,15 +353,17 @@ void check_paths(const FieldSpec& spec, const std::vector<YAML::Node>& nodes,
 }  // namespace
 
 const char* field_axis_name(FieldAxis axis) {
-  static const char* const names[kFieldAxes] = {"vessel",      "path",   "offset", "heading",
-                                                "disturbance", "motion", "speed"};
+  static const char* const names[kFieldAxes] = {
+      "vessel", "path", "offset", "heading", "disturbance", "motion", "speed", "sensors", "current"};
   return names[static_cast<std::size_t>(axis)];
 }
 
 std::size_t FieldSpec::axis_size(FieldAxis axis) const {
-  const std::size_t sizes[kFieldAxes] = {vessels.size(),      paths.size(),        offsets.size(),
-                                         headings_deg.size(), disturbances.size(), motions.size(),
-                                         speed_factors.size()};
+  const std::size_t sizes[kFieldAxes] = {
+      vessels.size(),      paths.size(),       offsets.size(),
+      headings_deg.size(), disturbances.size(), motions.size(),
+      speed_factors.size(), vessels.empty() ? 0 : vessels.front().sensors.size(),
+      currents.size()};
   return sizes[static_cast<std::size_t>(axis)];
 }
 
@@ -319,8 +383,26 @@ std::string FieldSpec::axis_value(FieldAxis axis, std::size_t i) const {
       return motions[i];
     case FieldAxis::speed:
       return format_double(speed_factors[i]);
+    case FieldAxis::sensors: {
+      std::vector<std::string> names;
+      for (const auto& v : vessels)
+        if (std::find(names.begin(), names.end(), v.sensors[i]) == names.end())
+          names.push_back(v.sensors[i]);
+      std::string out;
+      for (const auto& n : names) out += (out.empty() ? "" : "/") + n;
+      return out;
+    }
+    case FieldAxis::current:
+      return currents[i].name;
   }
   return "";
+}
+
+std::string FieldSpec::case_value(FieldAxis axis, const std::array<std::size_t, kFieldAxes>& at) const {
+  if (axis == FieldAxis::sensors)
+    return vessels[at[static_cast<std::size_t>(FieldAxis::vessel)]]
+        .sensors[at[static_cast<std::size_t>(FieldAxis::sensors)]];
+  return axis_value(axis, at[static_cast<std::size_t>(axis)]);
 }
 
 FieldSpec read_field_spec(const std::string& battery, const std::vector<std::string>& overrides,
@@ -365,6 +447,7 @@ FieldSpec read_field_spec(const std::string& battery, const std::vector<std::str
   read_motions(f, spec);
   read_numbers(f, "speed_factors", "factors of the nominal speed (> 0)", Range::positive(),
                spec.speed_factors);
+  read_currents(f, spec);
   {
     MapReader ref(f.node("reference_limits"), "field.reference_limits", ctx);
     ref.number("tau_u_max", spec.reference_tau_u_max, Range::positive(), "N",
@@ -379,8 +462,6 @@ FieldSpec read_field_spec(const std::string& battery, const std::vector<std::str
     MapReader fe(f.node("feasibility"), "field.feasibility", ctx);
     fe.number("thrust_fraction", spec.feasibility.thrust_fraction, Range::positive(), "-",
               "share of each limit the steady inputs may use");
-    fe.number("max_sideslip", spec.feasibility.max_sideslip, Range::positive(), "rad",
-              "largest steady sideslip");
     fe.finish();
   }
   f.finish();
