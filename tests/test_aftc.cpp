@@ -393,7 +393,8 @@ TEST(AftcParams, KeysAreThePaperNames) {
                                              "turn_slowdown",
                                              "fcdo_power_layer",
                                              "heading_cross_weight",
-                                             "actuator_lag"};
+                                             "actuator_lag",
+                                             "command_filter"};
   EXPECT_EQ(std::set<std::string>(v.keys.begin(), v.keys.end()),
             std::set<std::string>(expected.begin(), expected.end()));
   EXPECT_EQ(v.keys.size(), expected.size());  // no key twice
@@ -831,5 +832,50 @@ TEST(AftcClosedLoop, AblationsAndOptionsStayBounded) {
     std::printf("  %-15s iea_ye %.2f rms_ye_tail %.4f tv_u %.0f tv_r %.0f\n", cs.name,
                 out.result.metrics.iea_ye, out.result.metrics.rms_ye_tail,
                 out.result.metrics.tv_tau_u, out.result.metrics.tv_tau_r);
+  }
+}
+
+TEST(AftcCommandFilter, FirstOrderStepFromTheHoldingForceOffByDefault) {
+  // tau_f(k) = hold + (1 - a^k) (cmd - hold), a = exp(-h / T_f), for a command held constant.
+  const double h = 0.01, T = 0.2;
+  CommandFilter f({T}, h);
+  ASSERT_TRUE(f.on());
+  const Wrench hold{10.0, -2.0}, cmd{50.0, 6.0};
+  f.reset(hold);
+  const double a = std::exp(-h / T);
+  for (int k = 1; k <= 100; ++k) {
+    Wrench c = cmd;
+    f.smooth(c);
+    EXPECT_NEAR(c.tau_u, hold.tau_u + (1.0 - std::pow(a, k)) * (cmd.tau_u - hold.tau_u), 1e-9);
+    EXPECT_NEAR(c.tau_r, hold.tau_r + (1.0 - std::pow(a, k)) * (cmd.tau_r - hold.tau_r), 1e-9);
+    EXPECT_EQ(c.tau_u, f.state().filtered.tau_u);
+  }
+  EXPECT_FALSE(CommandFilter({0.0}, h).on());
+  // Off in both profiles unless given.
+  const ControllerContext ctx = context();
+  EXPECT_EQ(resolve_aftc_params(AftcParams{}, ctx).command_filter.time_constant, 0.0);
+  EXPECT_EQ(resolve_aftc_params(AftcParams::paper(), ctx).command_filter.time_constant, 0.0);
+  AftcParams given;
+  given.command_filter.command_filter = 0.3;
+  EXPECT_EQ(resolve_aftc_params(given, ctx).command_filter.time_constant, 0.3);
+}
+
+TEST(AftcCommandFilter, TheControllerReturnsTheFilteredCommand) {
+  // The same controller with and without the filter from the same measurements: the filtered
+  // one returns its filter's state, which differs from the unfiltered command.
+  AftcParams p;  // robust
+  AftcParams pf = p;
+  pf.command_filter.command_filter = 0.5;
+  AftcController plain(context(), p), filtered(context(), pf);
+  const Measurement m0{0.0, 1.0, 10.0, 0.2, 0.9, 0.05, 0.01};
+  plain.reset(m0);
+  filtered.reset(m0);
+  for (int k = 1; k <= 10; ++k) {
+    const Measurement m{k * kH, 1.0 + 0.9 * k * kH, 10.0, 0.2, 0.9, 0.05, 0.01};
+    const Wrench raw = plain.update(m);
+    const Wrench smooth = filtered.update(m);
+    EXPECT_EQ(smooth.tau_u, filtered.state().units.command_filter.filtered.tau_u);
+    EXPECT_EQ(smooth.tau_r, filtered.state().units.command_filter.filtered.tau_r);
+    EXPECT_NE(raw.tau_u, smooth.tau_u);
   }
 }

@@ -153,9 +153,9 @@ struct FieldCase {
   VesselState start;                         ///< the initial state
   double kappa_max = 0.0;                    ///< largest |curvature| of the path sailed (1/m)
   double water_speed = 0.0;  ///< speed through the water of the steady state: u_d + largest V_c
-  std::vector<std::string> overrides;        ///< the case's keys, then spec.overrides
+  std::vector<std::string> overrides;  ///< the case's keys, then spec.overrides
   SteadyDemand demand;  ///< steady inputs at water_speed, turning at kappa_max u_d (feasibility)
-  std::vector<std::string> infeasible;       ///< why the case is not run; empty: feasible
+  std::vector<std::string> infeasible;  ///< why the case is not run; empty: feasible
   /// Whether the case passed the feasibility check (and so is run).
   bool feasible() const { return infeasible.empty(); }
 };
@@ -172,10 +172,10 @@ struct FieldCriteria {
   double max_rms_ye_tail = 0.1;         ///< m: truth RMS of y_e over the last 20 %
   double max_rms_ye_tail_coarse = 0.3;  ///< m: the same with the coarse_sensors
   std::vector<std::string> coarse_sensors = {"gnss-compass"};  ///< metre-level position fixes
-  double max_chatter = 0.01;             ///< chatter_tau_u and chatter_tau_r
-  double max_saturated_fraction = 0.05;  ///< of each input over the last 20 %
-  double max_speed_error = 0.15;         ///< |mean_u_tail / mean_u_d_tail - 1| (progress)
-  double max_activity = 0.1;             ///< 1/s: activity_tau_u and activity_tau_r
+  double max_chatter = 0.01;                                   ///< chatter_tau_u and chatter_tau_r
+  double max_saturated_fraction = 0.05;                        ///< of each input over the last 20 %
+  double max_speed_error = 0.15;  ///< |mean_u_tail / mean_u_d_tail - 1| (progress)
+  double max_activity = 0.1;      ///< 1/s: activity_tau_u and activity_tau_r
   /// The bound on rms_ye_tail of a run measured with `sensors`.
   double rms_bound(const std::string& sensors) const;
 };

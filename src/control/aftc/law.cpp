@@ -169,6 +169,7 @@ void AftcLaw::update(const Measurement& m, Units& units, AftcStep& st) {
                         (u_d_dot != 0.0 ? M.m11 * u_d_dot : 0.0);  // eq. (67) with u_d'
 
   st.command = {tau_uc, tau_rc};
+  units.smooth_command(st.command);
   const Wrench applied = ctx_.achievable(st.command);  // eq. (6), own limits (or set)
   st.delta_tau = {applied.tau_u - st.command.tau_u, applied.tau_r - st.command.tau_r};
 

@@ -76,6 +76,7 @@ AftcConfig resolve_aftc_params(const AftcParams& p, const ControllerContext& ctx
   c.turn_slowdown = TurnSlowdown::resolve(p.turn_slowdown, rc);
   c.virtual_rate_bound = VirtualRateBound::resolve(p.virtual_rate_bound, rc);
   c.scaled_cross_term = ScaledCrossTerm::resolve(p.scaled_cross_term, law.Delta, rc);
+  c.command_filter = CommandFilter::resolve(p.command_filter, rc);
   if (log) *log = rc.log;
   return c;
 }
@@ -92,6 +93,7 @@ AftcParams resolved_params(const AftcConfig& c) {
   p.turn_slowdown = TurnSlowdown::params_of(c.turn_slowdown);
   p.virtual_rate_bound = VirtualRateBound::params_of(c.virtual_rate_bound);
   p.scaled_cross_term = ScaledCrossTerm::params_of(c.scaled_cross_term);
+  p.command_filter = CommandFilter::params_of(c.command_filter);
   return p;
 }
 

@@ -249,8 +249,7 @@ FieldCase FieldCaseBuilder::build(std::uint64_t index) const {
   const CurrentSpec& cs = s.truth.current;
   const double v_c = cs.varying() ? cs.variation.speed_max : cs.mean.speed;
   c.water_speed = c.speed + v_c;
-  c.demand =
-      plant_steady_demand(s, c.water_speed, c.kappa_max * c.speed / c.water_speed, bound);
+  c.demand = plant_steady_demand(s, c.water_speed, c.kappa_max * c.speed / c.water_speed, bound);
   c.infeasible = plant_steady_shortfalls(s, c.demand, spec_.feasibility);
   return c;
 }

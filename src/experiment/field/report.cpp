@@ -165,7 +165,8 @@ std::string shell_word(const std::string& s) {
 ordered_json case_values(const FieldSpec& spec, const FieldCase& c) {
   ordered_json j;
   for (std::size_t a = 0; a < kFieldAxes; ++a)
-    j[field_axis_name(static_cast<FieldAxis>(a))] = spec.case_value(static_cast<FieldAxis>(a), c.at);
+    j[field_axis_name(static_cast<FieldAxis>(a))] =
+        spec.case_value(static_cast<FieldAxis>(a), c.at);
   j["path_type"] = spec.paths[c.at[static_cast<std::size_t>(FieldAxis::path)]].type;
   j["u_d"] = c.speed;
   j["duration"] = c.duration;
@@ -339,8 +340,7 @@ void field_report(FieldResult& r) {
         "last 20 % of the run, with the true RMS(y_e) < "
      << format_double(r.criteria.max_rms_ye_tail) << " m (< "
      << format_double(r.criteria.max_rms_ye_tail_coarse) << " m with "
-     << join(r.criteria.coarse_sensors, ", ")
-     << "), each input saturated in less than "
+     << join(r.criteria.coarse_sensors, ", ") << "), each input saturated in less than "
      << format_double(100 * r.criteria.max_saturated_fraction)
      << " % of the periods, the mean surge speed within "
      << format_double(100 * r.criteria.max_speed_error)

@@ -190,8 +190,7 @@ FieldResult run_field(const FieldOptions& opt) {
     run.row = std::move(rows[v]);
     if (run.row.status == EvaluationStatus::not_run) r.complete = false;
     const FieldCase& c = r.cases[run_of_variant[v] / r.controllers.size()];
-    run.failures =
-        field_failures(run.row, r.criteria, r.spec.case_value(FieldAxis::sensors, c.at));
+    run.failures = field_failures(run.row, r.criteria, r.spec.case_value(FieldAxis::sensors, c.at));
   }
   detail::field_report(r);
   if (!r.complete || opt.out_dir.empty() || (t && t->rank() != 0)) return r;

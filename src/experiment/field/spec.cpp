@@ -106,69 +106,68 @@ void read_vessels(MapReader& f, FieldSpec& spec) {
   for (const auto& p : vessel_presets()) presets.emplace_back(p.name);
   std::string list;
   for (const auto& p : presets) list += (list.empty() ? "" : ", ") + p;
-  read_list(f, "vessels", "vessels {preset, speed, deviation}", "{preset: NAME, speed: m/s}",
-            [&](const YAML::Node& e, const std::string& kp, std::set<std::string>& seen) {
-              MapReader v(e, kp, ctx);
-              FieldVessel vessel;
-              const YAML::Node preset = v.node("preset");
-              vessel.preset = preset.IsScalar() ? preset.Scalar() : "";
-              if (!find_vessel_preset(vessel.preset)) {
-                std::string msg =
-                    "found " + describe_node(preset) + ", expected a vessel preset (" + list + ")";
-                const std::string near = closest_match(vessel.preset, presets);
-                if (!near.empty()) msg += " (did you mean '" + near + "'?)";
-                ctx.error(preset.IsDefined() ? preset : e, kp + ".preset", msg);
-                return;
+  read_list(
+      f, "vessels", "vessels {preset, speed, deviation}", "{preset: NAME, speed: m/s}",
+      [&](const YAML::Node& e, const std::string& kp, std::set<std::string>& seen) {
+        MapReader v(e, kp, ctx);
+        FieldVessel vessel;
+        const YAML::Node preset = v.node("preset");
+        vessel.preset = preset.IsScalar() ? preset.Scalar() : "";
+        if (!find_vessel_preset(vessel.preset)) {
+          std::string msg =
+              "found " + describe_node(preset) + ", expected a vessel preset (" + list + ")";
+          const std::string near = closest_match(vessel.preset, presets);
+          if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+          ctx.error(preset.IsDefined() ? preset : e, kp + ".preset", msg);
+          return;
+        }
+        if (!v.has("speed"))
+          ctx.error(e, kp + ".speed", "missing: the vessel's nominal speed (m/s, > 0)");
+        v.number("speed", vessel.nominal_speed, Range::positive(), "m/s", "nominal speed");
+        if (v.has("deviation")) {
+          if (find_vessel_preset(vessel.preset)->otter) {
+            ctx.error(v.key_node("deviation"), kp + ".deviation",
+                      "the otter is a 6-DOF model: its deviation from the controllers' "
+                      "nominal model is its own dynamics, not Remark 1's k_u, k_v, k_r");
+          } else {
+            MapReader d(v.node("deviation"), kp + ".deviation", ctx);
+            ModelDeviation dev;
+            visit_params(d, dev);
+            d.finish();
+            vessel.deviation = dev;
+          }
+        }
+        if (v.has("sensors")) {
+          const YAML::Node list = v.node("sensors");
+          vessel.sensors.clear();
+          if (non_empty_list(list, kp + ".sensors", "sensor sets (perfect or a sensor preset)",
+                             ctx))
+            for (std::size_t i = 0; i < list.size(); ++i) {
+              const std::string name = list[i].IsScalar() ? list[i].Scalar() : "";
+              const std::string ip = kp + ".sensors." + std::to_string(i);
+              if (name != "perfect" && !find_sensor_preset(name)) {
+                std::string all;
+                for (const auto& sp : sensor_presets())
+                  all += (all.empty() ? "" : ", ") + std::string(sp.name);
+                ctx.error(
+                    list[i], ip,
+                    "found " + describe_node(list[i]) + ", expected a sensor preset (" + all + ")");
+              } else if (std::find(vessel.sensors.begin(), vessel.sensors.end(), name) !=
+                         vessel.sensors.end()) {
+                ctx.error(list[i], ip, "the sensor set '" + name + "' is listed twice");
+              } else {
+                vessel.sensors.push_back(name);
               }
-              if (!v.has("speed"))
-                ctx.error(e, kp + ".speed", "missing: the vessel's nominal speed (m/s, > 0)");
-              v.number("speed", vessel.nominal_speed, Range::positive(), "m/s", "nominal speed");
-              if (v.has("deviation")) {
-                if (find_vessel_preset(vessel.preset)->otter) {
-                  ctx.error(v.key_node("deviation"), kp + ".deviation",
-                            "the otter is a 6-DOF model: its deviation from the controllers' "
-                            "nominal model is its own dynamics, not Remark 1's k_u, k_v, k_r");
-                } else {
-                  MapReader d(v.node("deviation"), kp + ".deviation", ctx);
-                  ModelDeviation dev;
-                  visit_params(d, dev);
-                  d.finish();
-                  vessel.deviation = dev;
-                }
-              }
-              if (v.has("sensors")) {
-                const YAML::Node list = v.node("sensors");
-                vessel.sensors.clear();
-                if (non_empty_list(list, kp + ".sensors",
-                                   "sensor sets (perfect or a sensor preset)", ctx))
-                  for (std::size_t i = 0; i < list.size(); ++i) {
-                    const std::string name = list[i].IsScalar() ? list[i].Scalar() : "";
-                    const std::string ip = kp + ".sensors." + std::to_string(i);
-                    if (name != "perfect" && !find_sensor_preset(name)) {
-                      std::string all;
-                      for (const auto& sp : sensor_presets())
-                        all += (all.empty() ? "" : ", ") + std::string(sp.name);
-                      ctx.error(list[i], ip,
-                                "found " + describe_node(list[i]) + ", expected a sensor preset (" +
-                                    all + ")");
-                    } else if (std::find(vessel.sensors.begin(), vessel.sensors.end(), name) !=
-                               vessel.sensors.end()) {
-                      ctx.error(list[i], ip, "the sensor set '" + name + "' is listed twice");
-                    } else {
-                      vessel.sensors.push_back(name);
-                    }
-                  }
-              }
-              v.finish();
-              if (!spec.vessels.empty() &&
-                  vessel.sensors.size() != spec.vessels.front().sensors.size())
-                ctx.error(v.key_node("sensors").IsDefined() ? v.node("sensors") : e,
-                          kp + ".sensors",
-                          "expected " + std::to_string(spec.vessels.front().sensors.size()) +
-                              " sensor sets, as the first vessel (one per value of the axis)");
-              if (unique_name(vessel.preset, seen, preset, kp + ".preset", ctx))
-                spec.vessels.push_back(vessel);
-            });
+            }
+        }
+        v.finish();
+        if (!spec.vessels.empty() && vessel.sensors.size() != spec.vessels.front().sensors.size())
+          ctx.error(v.key_node("sensors").IsDefined() ? v.node("sensors") : e, kp + ".sensors",
+                    "expected " + std::to_string(spec.vessels.front().sensors.size()) +
+                        " sensor sets, as the first vessel (one per value of the axis)");
+        if (unique_name(vessel.preset, seen, preset, kp + ".preset", ctx))
+          spec.vessels.push_back(vessel);
+      });
 }
 
 /// One line of YAML for a node (flow style), to hand it to the loader as an override value.
@@ -353,15 +352,17 @@ void check_paths(const FieldSpec& spec, const std::vector<YAML::Node>& nodes,
 }  // namespace
 
 const char* field_axis_name(FieldAxis axis) {
-  static const char* const names[kFieldAxes] = {
-      "vessel", "path", "offset", "heading", "disturbance", "motion", "speed", "sensors", "current"};
+  static const char* const names[kFieldAxes] = {"vessel",  "path",        "offset",
+                                                "heading", "disturbance", "motion",
+                                                "speed",   "sensors",     "current"};
   return names[static_cast<std::size_t>(axis)];
 }
 
 std::size_t FieldSpec::axis_size(FieldAxis axis) const {
   const std::size_t sizes[kFieldAxes] = {
-      vessels.size(),      paths.size(),       offsets.size(),
-      headings_deg.size(), disturbances.size(), motions.size(),
+      vessels.size(),       paths.size(),
+      offsets.size(),       headings_deg.size(),
+      disturbances.size(),  motions.size(),
       speed_factors.size(), vessels.empty() ? 0 : vessels.front().sensors.size(),
       currents.size()};
   return sizes[static_cast<std::size_t>(axis)];
@@ -398,7 +399,8 @@ std::string FieldSpec::axis_value(FieldAxis axis, std::size_t i) const {
   return "";
 }
 
-std::string FieldSpec::case_value(FieldAxis axis, const std::array<std::size_t, kFieldAxes>& at) const {
+std::string FieldSpec::case_value(FieldAxis axis,
+                                  const std::array<std::size_t, kFieldAxes>& at) const {
   if (axis == FieldAxis::sensors)
     return vessels[at[static_cast<std::size_t>(FieldAxis::vessel)]]
         .sensors[at[static_cast<std::size_t>(FieldAxis::sensors)]];

@@ -4,6 +4,7 @@
 // start (so that they match the measurement it was given). Read by the Lyapunov monitor and tests.
 #include "coxswain/control/aftc/actuator_lag.hpp"
 #include "coxswain/control/aftc/beta_windup_guard.hpp"
+#include "coxswain/control/aftc/command_filter.hpp"
 #include "coxswain/control/aftc/course_to_heading.hpp"
 #include "coxswain/control/aftc/side_force_channel.hpp"
 #include "coxswain/filter/tracking_differentiator.hpp"
@@ -35,6 +36,7 @@ struct AftcUnitsState {
   SideForceChannel::State side_force;        ///< the side-force channel's filters
   ActuatorLag::State actuator_lag;           ///< the force produced
   BetaWindupGuard::State beta_windup_guard;  ///< the time since the guard last acted
+  CommandFilter::State command_filter;       ///< the last filtered command
   /// Equal when every state is equal.
   bool operator==(const AftcUnitsState&) const = default;
 };

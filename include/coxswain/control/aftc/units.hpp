@@ -4,6 +4,7 @@
 // unless its configuration switches it on; a hook asks only the units that act there.
 #include "coxswain/control/aftc/actuator_lag.hpp"
 #include "coxswain/control/aftc/beta_windup_guard.hpp"
+#include "coxswain/control/aftc/command_filter.hpp"
 #include "coxswain/control/aftc/course_to_heading.hpp"
 #include "coxswain/control/aftc/network_bounds.hpp"
 #include "coxswain/control/aftc/params.hpp"
@@ -33,6 +34,8 @@ struct NoUnits {
   double nn_gain_u(double g) const { return g; }
   /// u_d and its rate as the speed profile gives them (eq. 55).
   void shape_speed(double&, double&, double, double, double) const {}
+  /// The command of eqs. (54), (67) unfiltered.
+  void smooth_command(Wrench&) const {}
   /// The FCDO sees the applied command (eq. 28).
   Wrench observed_force(const Wrench& applied) const { return applied; }
   /// Eqs. (51), (64) run in every period.
@@ -63,12 +66,13 @@ class AftcUnits {
         network_(c.network_bounds),
         slowdown_(c.turn_slowdown),
         rate_(c.virtual_rate_bound),
-        cross_(c.scaled_cross_term) {}
+        cross_(c.scaled_cross_term),
+        filter_(c.command_filter, ctx.control_period) {}
 
   /// Any unit on: the law runs with these hooks; else as printed (NoUnits).
   bool any() const {
     return course_.on() || side_force_.on() || lag_.on() || guard_.on() || network_.on() ||
-           slowdown_.on() || rate_.on() || cross_.on();
+           slowdown_.on() || rate_.on() || cross_.on() || filter_.on();
   }
 
   // The hooks of the law.
@@ -104,6 +108,10 @@ class AftcUnits {
   void shape_speed(double& u_d, double& u_d_dot, double cos_e, double sin_e, double e_rate) const {
     if (slowdown_.on()) slowdown_.shape(u_d, u_d_dot, cos_e, sin_e, e_rate);
   }
+  /// The command of eqs. (54), (67) through the command filter when on.
+  void smooth_command(Wrench& cmd) {
+    if (filter_.on()) filter_.smooth(cmd);
+  }
   /// The force eq. (28) integrates for the applied command: through the actuator lag when on.
   Wrench observed_force(const Wrench& applied) {
     return lag_.on() ? lag_.observed(applied) : applied;
@@ -131,6 +139,7 @@ class AftcUnits {
     side_force_.reset();
     lag_.reset(produced);
     guard_.reset();
+    filter_.reset(produced);
   }
 
   /// The states of the units that are on (the others keep theirs: off, nothing moves them).
@@ -139,6 +148,7 @@ class AftcUnits {
     if (side_force_.on()) side_force_.save(s.side_force);
     if (lag_.on()) s.actuator_lag = lag_.state();
     if (guard_.on()) s.beta_windup_guard = guard_.state();
+    if (filter_.on()) s.command_filter = filter_.state();
   }
   /// The states of the units that are on set from s (the inverse of save()).
   void restore(const AftcUnitsState& s) {
@@ -146,13 +156,15 @@ class AftcUnits {
     if (side_force_.on()) side_force_.set_state(s.side_force);
     if (lag_.on()) lag_.set_state(s.actuator_lag);
     if (guard_.on()) guard_.set_state(s.beta_windup_guard);
+    if (filter_.on()) filter_.set_state(s.command_filter);
   }
   /// True when the states of the units that are on are finite. The course-to-heading
   /// correction's and the guard's off keep their reset values (0), so one sum covers them.
   bool finite() const {
     const CourseToHeading::State& c = course_.state();
     return all_finite(c.filtered, c.guess.v, guard_.state().settled_time) &&
-           (!lag_.on() || lag_.finite()) && (!side_force_.on() || side_force_.finite());
+           (!lag_.on() || lag_.finite()) && (!side_force_.on() || side_force_.finite()) &&
+           (!filter_.on() || filter_.finite());
   }
   /// Every state, whether on or not (reset, state()).
   void save_all(AftcUnitsState& s) const {
@@ -160,6 +172,7 @@ class AftcUnits {
     side_force_.save(s.side_force);
     s.actuator_lag = lag_.state();
     s.beta_windup_guard = guard_.state();
+    s.command_filter = filter_.state();
   }
 
   /// The course-to-heading correction.
@@ -170,6 +183,8 @@ class AftcUnits {
   const ActuatorLag& actuator_lag() const { return lag_; }
   /// The windup guard of beta_hat.
   const BetaWindupGuard& beta_windup_guard() const { return guard_; }
+  /// The command filter.
+  const CommandFilter& command_filter() const { return filter_; }
 
  private:
   CourseToHeading course_;
@@ -180,6 +195,7 @@ class AftcUnits {
   TurnSlowdown slowdown_;
   VirtualRateBound rate_;
   ScaledCrossTerm cross_;
+  CommandFilter filter_;
 };
 
 }  // namespace coxswain
