@@ -478,9 +478,10 @@ TEST(PropertyControllers, ExtremeGainsGiveFiniteRecordsOrDivergedStatus) {
     }
     for (const auto& [metric, value] : metric_list(r.metrics))
       // (settling times may be "never"; the estimation metrics are null without a filter, the
-      // mission's without a waypoint path)
+      // mission's without a waypoint path, the tail's mean speeds when the run ended before it)
       if (metric.rfind("settling", 0) != 0 && metric.rfind("est_", 0) != 0 &&
-          metric.rfind("mission_", 0) != 0 && metric.rfind("waypoints_", 0) != 0) {
+          metric.rfind("mission_", 0) != 0 && metric.rfind("waypoints_", 0) != 0 &&
+          metric.rfind("mean_u", 0) != 0) {
         EXPECT_TRUE(std::isfinite(value)) << metric;
       }
   }

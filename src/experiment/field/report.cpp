@@ -267,11 +267,18 @@ void field_report(FieldResult& r) {
                    {"max_activity", r.criteria.max_activity},
                    {"tail_fraction", kFieldTailFraction}};
   j["feasibility"] = {{"thrust_fraction", spec.feasibility.thrust_fraction}};
+  // Each axis's values as runs.csv and `by` name them (the sensors: every set of every vessel).
   ordered_json axes;
   for (std::size_t a = 0; a < kFieldAxes; ++a) {
     ordered_json values = ordered_json::array();
-    for (std::size_t i = 0; i < spec.axis_size(static_cast<FieldAxis>(a)); ++i)
-      values.push_back(spec.axis_value(static_cast<FieldAxis>(a), i));
+    if (static_cast<FieldAxis>(a) == FieldAxis::sensors) {
+      for (const auto& b : bds)
+        if (b.name == "sensors")
+          for (const auto& v : b.values) values.push_back(v);
+    } else {
+      for (std::size_t i = 0; i < spec.axis_size(static_cast<FieldAxis>(a)); ++i)
+        values.push_back(spec.axis_value(static_cast<FieldAxis>(a), i));
+    }
     axes[field_axis_name(static_cast<FieldAxis>(a))] = values;
   }
   j["axes"] = axes;
