@@ -265,8 +265,9 @@ TEST(FieldCases, SensorsAreTheVesselsSetAndTheCurrentIsScaledAndAcrossTheStartTa
     // Perfect: the truth, no filter; a preset: its channels, with the filter's default (ekf).
     EXPECT_EQ(sc.loop.sensors.enabled, sensors != "perfect");
     EXPECT_EQ(sc.loop.navigation.enabled, sensors != "perfect");
-    if (sensors != "perfect")
+    if (sensors != "perfect") {
       EXPECT_EQ(sc.loop.sensors.gnss.noise_sd, find_sensor_preset(sensors)->config.gnss.noise_sd);
+    }
     // The current: a fraction of the vessel's nominal speed, flowing across the tangent at the
     // start point, towards its starboard side.
     const CurrentSpec& cs = sc.truth.current;
