@@ -34,6 +34,12 @@ std::string context_problem(const ControllerContext& c) {
     return bad("limits.tau_r_min", "< limits.tau_r_max", l.tau_r_min);
   if (!(std::isfinite(c.vessel_length) && c.vessel_length >= 0.0))
     return bad("vessel_length", "a finite number >= 0 (m; 0: not known)", c.vessel_length);
+  const MeasurementNoise& n = c.measurement_noise;
+  for (const auto& [field, x] : {std::pair{"measurement_noise.position", n.position},
+                                 std::pair{"measurement_noise.heading", n.heading},
+                                 std::pair{"measurement_noise.velocity", n.velocity},
+                                 std::pair{"measurement_noise.yaw_rate", n.yaw_rate}})
+    if (!(std::isfinite(x) && x >= 0.0)) return bad(field, "a finite number >= 0", x);
   return "";
 }
 

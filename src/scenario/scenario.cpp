@@ -1061,6 +1061,10 @@ ControllerContext controller_context(const Scenario& s) {
   ctx.u_d = s.controller.u_d;
   ctx.speed = s.controller.speed;
   if (s.truth.otter) ctx.thrusters = otter_thrusters(*s.truth.otter);
+  // The sensors' noise figures, as an onboard computer has them from the datasheets.
+  if (const SensorConfig& c = s.loop.sensors; c.enabled)
+    ctx.measurement_noise = {c.gnss.noise_sd, c.heading.noise_sd, c.velocity.noise_sd,
+                             c.yaw_rate.noise_sd};
   return ctx;
 }
 

@@ -21,6 +21,18 @@
 namespace coxswain {
 
 /// Everything a controller may know besides the measurements.
+/// The noise of the measurements a controller receives, as its sensors' datasheets state it:
+/// standard deviations per channel, 0 where a channel is exact (a simulation's truth). What the
+/// robust profile's noise rules read (docs/equations.md, "Noise filter").
+struct MeasurementNoise {
+  double position = 0.0;  ///< m per axis (GNSS)
+  double heading = 0.0;   ///< rad (compass)
+  double velocity = 0.0;  ///< m/s per component
+  double yaw_rate = 0.0;  ///< rad/s (gyro)
+  /// True when any channel is noisy.
+  bool any() const { return position > 0.0 || heading > 0.0 || velocity > 0.0 || yaw_rate > 0.0; }
+};
+
 struct ControllerContext {
   Path path = StraightLine{};  ///< The path to follow.
   Route route;                 ///< a waypoint path's acceptance radii and leg speeds (may be empty)
@@ -40,6 +52,8 @@ struct ControllerContext {
   /// Twin propellers (the Otter): the achievable set replaces the box of `limits`, which is
   /// then the box around it (docs/vessels.md, "Actuators").
   std::optional<TwinThrusters> thrusters;
+  /// The measurements' noise (all 0: exact measurements, the default).
+  MeasurementNoise measurement_noise;
   /// The command brought into what the actuators can produce: eq. (6)'s clamp to the box, or
   /// the twin propellers' achievable set with the yaw moment kept first.
   Wrench achievable(const Wrench& cmd) const {

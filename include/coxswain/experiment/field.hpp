@@ -39,6 +39,11 @@ struct FieldVessel {
   /// The sensor sets it is measured with, one per value of the sensors axis: "perfect" (the
   /// truth, no sensors section) or a sensor preset, each with the navigation filter's default.
   std::vector<std::string> sensors = {"perfect"};
+  /// Factor on every length of the battery's missions for this vessel: the paths' geometry, the
+  /// distances sailed, the start offsets (a model-basin hull sails a basin-sized mission).
+  double path_scale = 1.0;
+  /// Each path's section (FieldSpec::paths, same order) at this vessel's path_scale.
+  std::vector<std::string> path_sections;
 };
 
 /// A current of the battery, scaled to each vessel's nominal speed U: none, a constant one of

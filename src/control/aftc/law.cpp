@@ -122,7 +122,6 @@ void AftcLaw::update(const Measurement& m, Units& units, AftcStep& st) {
 
   front_end(m, units, st, true);
   const IalosOutput& g = st.guidance;
-  const BodyForce& d_hat = st.fcdo.d_hat;
 
   // Derivatives of psi_d and vartheta: TDs (47)-(48) or the first-order ablation.
   if (p.differentiator == Differentiator::td) {
@@ -132,7 +131,12 @@ void AftcLaw::update(const Measurement& m, Units& units, AftcStep& st) {
     st.psi_dc = psi_filter_.output(g.psi_d_unwrapped);
     st.vartheta_c = vartheta_filter_.output(st.vartheta);
   }
-  const double psi_dc_dot = st.psi_dc.d1, psi_dc_ddot = st.psi_dc.d2;
+  // d_hat and psi_dc'' as the laws use them: through the noise filter when on (the FCDO's own
+  // step below keeps its unfiltered estimate).
+  BodyForce d_hat = st.fcdo.d_hat;
+  double psi_dc_ddot = st.psi_dc.d2;
+  units.smooth_noise(d_hat, psi_dc_ddot);
+  const double psi_dc_dot = st.psi_dc.d1;
   const double vartheta_c_dot = st.vartheta_c.d1;
 
   // ---- yaw, eqs. (37)-(38), (45), (49), (54)

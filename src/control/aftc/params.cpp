@@ -77,6 +77,7 @@ AftcConfig resolve_aftc_params(const AftcParams& p, const ControllerContext& ctx
   c.virtual_rate_bound = VirtualRateBound::resolve(p.virtual_rate_bound, rc);
   c.scaled_cross_term = ScaledCrossTerm::resolve(p.scaled_cross_term, law.Delta, rc);
   c.command_filter = CommandFilter::resolve(p.command_filter, rc);
+  c.noise_filter = NoiseFilter::resolve(p.noise_filter, rc);
   if (log) *log = rc.log;
   return c;
 }
@@ -94,6 +95,7 @@ AftcParams resolved_params(const AftcConfig& c) {
   p.virtual_rate_bound = VirtualRateBound::params_of(c.virtual_rate_bound);
   p.scaled_cross_term = ScaledCrossTerm::params_of(c.scaled_cross_term);
   p.command_filter = CommandFilter::params_of(c.command_filter);
+  p.noise_filter = NoiseFilter::params_of(c.noise_filter);
   return p;
 }
 

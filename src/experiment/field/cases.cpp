@@ -164,7 +164,7 @@ FieldCaseBuilder::FieldCaseBuilder(const FieldSpec& spec, const std::vector<std:
     const std::size_t key = v * spec.paths.size() + p;
     if (geometry_.count(key)) continue;
     std::vector<std::string> ov = {"vessel.preset=" + spec.vessels[v].preset,
-                                   "path=" + spec.paths[p].section};
+                                   "path=" + spec.vessels[v].path_sections[p]};
     ov.insert(ov.end(), spec.overrides.begin(), spec.overrides.end());
     geometry_.emplace(key, load_scenario_text(spec.text, spec.source, ov));
   }
@@ -180,14 +180,15 @@ FieldCase FieldCaseBuilder::build(std::uint64_t index) const {
   const Scenario& g =
       geometry_.at(at(FieldAxis::vessel) * spec_.paths.size() + at(FieldAxis::path));
   const double speed = vessel.nominal_speed * spec_.speed_factors[at(FieldAxis::speed)];
-  const double offset = spec_.offsets[at(FieldAxis::offset)];
+  const double scale = vessel.path_scale;
+  const double offset = scale * spec_.offsets[at(FieldAxis::offset)];
   const double heading = spec_.headings_deg[at(FieldAxis::heading)] * kDeg;
   const bool cruising = spec_.motions[at(FieldAxis::motion)] == "cruising";
 
   // The start: `offset` from the path's start point along the normal of its tangent, on the
   // outside of the path's turn there (to starboard where it runs straight), heading `heading`
   // from the tangent. The path's start point is p(start_theta) (docs/field.md).
-  const PathPoint p0 = evaluate(g.path, fpath.start_theta);
+  const PathPoint p0 = evaluate(g.path, scale * fpath.start_theta);
   const double chi = std::atan2(p0.dy, p0.dx);
   const double side = curvature(p0) > 0.0 ? -1.0 : 1.0;  // a starboard turn: start to port
   const double x = p0.x - side * offset * std::sin(chi), y = p0.y + side * offset * std::cos(chi);
@@ -198,14 +199,14 @@ FieldCase FieldCaseBuilder::build(std::uint64_t index) const {
   // before the judged tail; whole seconds.
   const VesselParams& p = g.truth.params;
   const double converge =
-      (offset + fpath.length) / speed + spec_.margin_time_constants * p.m11 / p.d11;
+      (offset + scale * fpath.length) / speed + spec_.margin_time_constants * p.m11 / p.d11;
   const double duration = std::ceil(converge / (1.0 - kFieldTailFraction));
 
   const FieldDisturbance& dist = spec_.disturbances[at(FieldAxis::disturbance)];
   const std::string& sensors = vessel.sensors[at(FieldAxis::sensors)];
   const FieldCurrent& current = spec_.currents[at(FieldAxis::current)];
   c.overrides = {"vessel.preset=" + vessel.preset,
-                 "path=" + fpath.section,
+                 "path=" + vessel.path_sections[at(FieldAxis::path)],
                  "controller.u_d=" + format_double(speed),
                  "initial_state.x=" + format_double(x),
                  "initial_state.y=" + format_double(y),

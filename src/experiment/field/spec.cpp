@@ -124,6 +124,8 @@ void read_vessels(MapReader& f, FieldSpec& spec) {
         if (!v.has("speed"))
           ctx.error(e, kp + ".speed", "missing: the vessel's nominal speed (m/s, > 0)");
         v.number("speed", vessel.nominal_speed, Range::positive(), "m/s", "nominal speed");
+        v.number("path_scale", vessel.path_scale, Range::closed(1e-3, 1e3), "-",
+                 "factor on every length of the missions (paths, distances, offsets)");
         if (v.has("deviation")) {
           if (find_vessel_preset(vessel.preset)->otter) {
             ctx.error(v.key_node("deviation"), kp + ".deviation",
@@ -321,6 +323,43 @@ void read_currents(MapReader& f, FieldSpec& spec) {
             });
 }
 
+/// The path section `section` (one line of YAML, a straight, sine, circle or waypoints path) with
+/// every length multiplied by `scale`; empty for a section with no lengths to scale (a mission
+/// file).
+std::string scaled_section(const std::string& section, double scale) {
+  if (scale == 1.0) return section;
+  YAML::Node n = YAML::Load(section);
+  const YAML::Node type = n["type"];
+  if (type.IsDefined() && type.IsScalar() && type.Scalar() == "mission") return "";
+  for (const char* key :
+       {"x0", "y0", "amplitude", "wavelength", "cx", "cy", "radius", "corner_radius",
+        "acceptance_radius"})
+    if (n[key].IsDefined() && n[key].IsScalar())
+      n[key] = format_double(scale * n[key].as<double>());
+  if (n["points"].IsDefined() && n["points"].IsSequence())
+    for (std::size_t i = 0; i < n["points"].size(); ++i)
+      for (std::size_t j = 0; j < n["points"][i].size(); ++j)
+        n["points"][i][j] = format_double(scale * n["points"][i][j].as<double>());
+  return flow_yaml(n);
+}
+
+/// Each vessel's path sections at its path_scale; a scale on a mission-file path is an error at
+/// the vessel's entry.
+void scale_paths(FieldSpec& spec, const YAML::Node& vessels, ReadContext& ctx) {
+  for (std::size_t v = 0; v < spec.vessels.size(); ++v) {
+    FieldVessel& vessel = spec.vessels[v];
+    vessel.path_sections.clear();
+    for (const FieldPath& p : spec.paths) {
+      vessel.path_sections.push_back(scaled_section(p.section, vessel.path_scale));
+      if (vessel.path_sections.back().empty())
+        ctx.error(vessels[v]["path_scale"], "field.vessels." + std::to_string(v) + ".path_scale",
+                  "the path '" + p.name +
+                      "' is a mission file, whose lengths cannot be scaled; expected 1 or no "
+                      "path_scale");
+    }
+  }
+}
+
 /// Checks each path section with the loader (path=... as an override on the battery's scenario),
 /// reporting its problems at the path's entry in the battery.
 void check_paths(const FieldSpec& spec, const std::vector<YAML::Node>& nodes,
@@ -467,6 +506,7 @@ FieldSpec read_field_spec(const std::string& battery, const std::vector<std::str
     fe.finish();
   }
   f.finish();
+  if (ctx.issues.empty()) scale_paths(spec, section["vessels"], ctx);
   if (ctx.issues.empty()) check_paths(spec, path_nodes, ctx.issues, stop);
   if (!ctx.issues.empty()) throw ScenarioError(std::move(ctx.issues));
   return spec;

@@ -16,6 +16,7 @@
 #include "coxswain/control/aftc/actuator_lag.hpp"
 #include "coxswain/control/aftc/beta_windup_guard.hpp"
 #include "coxswain/control/aftc/command_filter.hpp"
+#include "coxswain/control/aftc/noise_filter.hpp"
 #include "coxswain/control/aftc/course_to_heading.hpp"
 #include "coxswain/control/aftc/law.hpp"
 #include "coxswain/control/aftc/network_bounds.hpp"
@@ -40,6 +41,7 @@ struct AftcParams {
   VirtualRateBoundParams virtual_rate_bound;  ///< the bound on r_d
   ScaledCrossTermParams scaled_cross_term;    ///< vartheta scaled by |y_e|
   CommandFilterParams command_filter;         ///< the command's low pass
+  NoiseFilterParams noise_filter;             ///< d_hat's and psi_dc'''s low pass
 
   /// The paper profile: every value its rule's (Sec. 6.1.1), every unit off.
   static AftcParams paper();
@@ -67,6 +69,7 @@ void visit_params(V& v, AftcParams& p) {
   visit_params(v, p.virtual_rate_bound);
   visit_params(v, p.scaled_cross_term);
   visit_params(v, p.command_filter);
+  visit_params(v, p.noise_filter);
 }
 
 /// Every value resolved: what the controller runs.
@@ -82,6 +85,7 @@ struct AftcConfig {
   VirtualRateBound::Config virtual_rate_bound;  ///< see VirtualRateBound
   ScaledCrossTerm::Config scaled_cross_term;    ///< see ScaledCrossTerm
   CommandFilter::Config command_filter;         ///< see CommandFilter
+  NoiseFilter::Config noise_filter;             ///< see NoiseFilter
 };
 
 /// Every `auto` value replaced by its rule for the profile of p and the vessel of ctx; values

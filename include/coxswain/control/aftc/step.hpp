@@ -5,6 +5,7 @@
 #include "coxswain/control/aftc/actuator_lag.hpp"
 #include "coxswain/control/aftc/beta_windup_guard.hpp"
 #include "coxswain/control/aftc/command_filter.hpp"
+#include "coxswain/control/aftc/noise_filter.hpp"
 #include "coxswain/control/aftc/course_to_heading.hpp"
 #include "coxswain/control/aftc/side_force_channel.hpp"
 #include "coxswain/filter/tracking_differentiator.hpp"
@@ -37,6 +38,7 @@ struct AftcUnitsState {
   ActuatorLag::State actuator_lag;           ///< the force produced
   BetaWindupGuard::State beta_windup_guard;  ///< the time since the guard last acted
   CommandFilter::State command_filter;       ///< the last filtered command
+  NoiseFilter::State noise_filter;           ///< the filtered d_hat and psi_dc''
   /// Equal when every state is equal.
   bool operator==(const AftcUnitsState&) const = default;
 };

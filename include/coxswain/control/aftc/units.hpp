@@ -7,6 +7,7 @@
 #include "coxswain/control/aftc/command_filter.hpp"
 #include "coxswain/control/aftc/course_to_heading.hpp"
 #include "coxswain/control/aftc/network_bounds.hpp"
+#include "coxswain/control/aftc/noise_filter.hpp"
 #include "coxswain/control/aftc/params.hpp"
 #include "coxswain/control/aftc/scaled_cross_term.hpp"
 #include "coxswain/control/aftc/side_force_channel.hpp"
@@ -34,6 +35,8 @@ struct NoUnits {
   double nn_gain_u(double g) const { return g; }
   /// u_d and its rate as the speed profile gives them (eq. 55).
   void shape_speed(double&, double&, double, double, double) const {}
+  /// d_hat and psi_dc'' of eqs. (49), (54), (67) as the FCDO and TD3 give them.
+  void smooth_noise(BodyForce&, double&) const {}
   /// The command of eqs. (54), (67) unfiltered.
   void smooth_command(Wrench&) const {}
   /// The FCDO sees the applied command (eq. 28).
@@ -67,12 +70,14 @@ class AftcUnits {
         slowdown_(c.turn_slowdown),
         rate_(c.virtual_rate_bound),
         cross_(c.scaled_cross_term),
-        filter_(c.command_filter, ctx.control_period) {}
+        filter_(c.command_filter, ctx.control_period),
+        noise_(c.noise_filter, ctx.control_period) {}
 
   /// Any unit on: the law runs with these hooks; else as printed (NoUnits).
   bool any() const {
     return course_.on() || side_force_.on() || lag_.on() || guard_.on() || network_.on() ||
-           slowdown_.on() || rate_.on() || cross_.on() || filter_.on();
+           slowdown_.on() || rate_.on() || cross_.on() || filter_.on() ||
+           noise_.on();
   }
 
   // The hooks of the law.
@@ -108,6 +113,11 @@ class AftcUnits {
   void shape_speed(double& u_d, double& u_d_dot, double cos_e, double sin_e, double e_rate) const {
     if (slowdown_.on()) slowdown_.shape(u_d, u_d_dot, cos_e, sin_e, e_rate);
   }
+  /// d_hat (N, N, N m) and psi_dc'' (rad/s^2) of eqs. (49), (54), (67) through the noise
+  /// filter when on.
+  void smooth_noise(BodyForce& d_hat, double& psi_dc_ddot) {
+    if (noise_.on()) noise_.smooth(d_hat, psi_dc_ddot);
+  }
   /// The command of eqs. (54), (67) through the command filter when on.
   void smooth_command(Wrench& cmd) {
     if (filter_.on()) filter_.smooth(cmd);
@@ -140,6 +150,7 @@ class AftcUnits {
     lag_.reset(produced);
     guard_.reset();
     filter_.reset(produced);
+    noise_.reset();
   }
 
   /// The states of the units that are on (the others keep theirs: off, nothing moves them).
@@ -149,6 +160,7 @@ class AftcUnits {
     if (lag_.on()) s.actuator_lag = lag_.state();
     if (guard_.on()) s.beta_windup_guard = guard_.state();
     if (filter_.on()) s.command_filter = filter_.state();
+    if (noise_.on()) s.noise_filter = noise_.state();
   }
   /// The states of the units that are on set from s (the inverse of save()).
   void restore(const AftcUnitsState& s) {
@@ -157,6 +169,7 @@ class AftcUnits {
     if (lag_.on()) lag_.set_state(s.actuator_lag);
     if (guard_.on()) guard_.set_state(s.beta_windup_guard);
     if (filter_.on()) filter_.set_state(s.command_filter);
+    if (noise_.on()) noise_.set_state(s.noise_filter);
   }
   /// True when the states of the units that are on are finite. The course-to-heading
   /// correction's and the guard's off keep their reset values (0), so one sum covers them.
@@ -164,7 +177,7 @@ class AftcUnits {
     const CourseToHeading::State& c = course_.state();
     return all_finite(c.filtered, c.guess.v, guard_.state().settled_time) &&
            (!lag_.on() || lag_.finite()) && (!side_force_.on() || side_force_.finite()) &&
-           (!filter_.on() || filter_.finite());
+           (!filter_.on() || filter_.finite()) && (!noise_.on() || noise_.finite());
   }
   /// Every state, whether on or not (reset, state()).
   void save_all(AftcUnitsState& s) const {
@@ -173,6 +186,7 @@ class AftcUnits {
     s.actuator_lag = lag_.state();
     s.beta_windup_guard = guard_.state();
     s.command_filter = filter_.state();
+    s.noise_filter = noise_.state();
   }
 
   /// The course-to-heading correction.
@@ -185,6 +199,8 @@ class AftcUnits {
   const BetaWindupGuard& beta_windup_guard() const { return guard_; }
   /// The command filter.
   const CommandFilter& command_filter() const { return filter_; }
+  /// The noise filter.
+  const NoiseFilter& noise_filter() const { return noise_; }
 
  private:
   CourseToHeading course_;
@@ -196,6 +212,7 @@ class AftcUnits {
   VirtualRateBound rate_;
   ScaledCrossTerm cross_;
   CommandFilter filter_;
+  NoiseFilter noise_;
 };
 
 }  // namespace coxswain
