@@ -394,7 +394,8 @@ TEST(AftcParams, KeysAreThePaperNames) {
                                              "fcdo_power_layer",
                                              "heading_cross_weight",
                                              "actuator_lag",
-                                             "command_filter"};
+                                             "command_filter",
+                                             "noise_filter"};
   EXPECT_EQ(std::set<std::string>(v.keys.begin(), v.keys.end()),
             std::set<std::string>(expected.begin(), expected.end()));
   EXPECT_EQ(v.keys.size(), expected.size());  // no key twice
@@ -878,4 +879,70 @@ TEST(AftcCommandFilter, TheControllerReturnsTheFilteredCommand) {
     EXPECT_EQ(smooth.tau_r, filtered.state().units.command_filter.filtered.tau_r);
     EXPECT_NE(raw.tau_u, smooth.tau_u);
   }
+}
+
+TEST(AftcNoiseFilter, FirstOrderStepFromRestOnlyWithNoisyMeasurements) {
+  // x_f(k) = (1 - a^k) x for an input x held from rest, a = exp(-h / T_n).
+  const double h = 0.01, T = 0.5;
+  NoiseFilter f({T}, h);
+  ASSERT_TRUE(f.on());
+  f.reset();
+  const double a = std::exp(-h / T);
+  for (int k = 1; k <= 200; ++k) {
+    BodyForce d{30.0, -7.0, 4.0};
+    double psi2 = 0.02;
+    f.smooth(d, psi2);
+    const double g = 1.0 - std::pow(a, k);
+    EXPECT_NEAR(d.u, g * 30.0, 1e-9);
+    EXPECT_EQ(d.v, -7.0);  // sway: not a term of eqs. (54), (67)
+    EXPECT_NEAR(d.r, g * 4.0, 1e-9);
+    EXPECT_NEAR(psi2, g * 0.02, 1e-12);
+  }
+  EXPECT_FALSE(NoiseFilter({0.0}, h).on());
+  // The rule: on in the robust profile where the measurements are noisy, else off.
+  ControllerContext exact = context(), noisy = context();
+  noisy.measurement_noise.velocity = 0.05;
+  EXPECT_EQ(resolve_aftc_params(AftcParams{}, exact).noise_filter.time_constant, 0.0);
+  EXPECT_EQ(resolve_aftc_params(AftcParams{}, noisy).noise_filter.time_constant,
+            NoiseFilter::kNoisyTimeConstant);
+  EXPECT_EQ(resolve_aftc_params(AftcParams::paper(), noisy).noise_filter.time_constant, 0.0);
+  AftcParams given;
+  given.noise_filter.noise_filter = 0.2;
+  EXPECT_EQ(resolve_aftc_params(given, exact).noise_filter.time_constant, 0.2);
+}
+
+TEST(AftcNoiseFilter, TheLawsUseTheFilteredObserverEstimate) {
+  // Robust AFTC with noisy measurements in its context: the unit's state is the first-order
+  // filter of the FCDO's own (unfiltered) estimate d_hat of every period, from rest.
+  ControllerContext ctx = context();
+  ctx.measurement_noise = {1.0, 0.013, 0.05, 0.005};
+  AftcController c(ctx, AftcParams{});
+  ASSERT_TRUE(c.units().noise_filter().on());
+  const double a = 1.0 - std::exp(-kH / NoiseFilter::kNoisyTimeConstant);
+  const Measurement m0{0.0, 1.0, 10.0, 0.2, 0.9, 0.05, 0.01};
+  c.reset(m0);
+  double d_u = 0.0, d_r = 0.0, psi2 = 0.0;
+  for (int k = 1; k <= 300; ++k) {
+    const double wobble = 0.02 * std::sin(0.7 * k);  // a noisy velocity
+    const Measurement m{k * kH, 1.0 + 0.9 * k * kH, 10.0, 0.2, 0.9 + wobble, 0.05, 0.01 + wobble};
+    c.update(m);
+    const AftcStep& st = c.last_step();
+    d_u += a * (st.fcdo.d_hat.u - d_u);
+    d_r += a * (st.fcdo.d_hat.r - d_r);
+    psi2 += a * (st.psi_dc.d2 - psi2);
+    const NoiseFilter::State& s = c.state().units.noise_filter;
+    EXPECT_NEAR(s.d_u, d_u, 1e-9 * (1.0 + std::abs(d_u)));
+    EXPECT_NEAR(s.d_r, d_r, 1e-9 * (1.0 + std::abs(d_r)));
+    EXPECT_NEAR(s.psi_dc_ddot, psi2, 1e-12 * (1.0 + std::abs(psi2)));
+  }
+  EXPECT_GT(std::abs(d_u), 0.0);  // the observer did estimate something
+}
+
+TEST(ControllerContextNoise, ANegativeOrNonFiniteNoiseFigureIsAContextProblem) {
+  ControllerContext ctx = context();
+  EXPECT_EQ(context_problem(ctx), "");
+  ctx.measurement_noise.yaw_rate = -0.01;
+  EXPECT_NE(context_problem(ctx).find("context.measurement_noise.yaw_rate"), std::string::npos);
+  ctx.measurement_noise.yaw_rate = std::nan("");
+  EXPECT_NE(context_problem(ctx).find("context.measurement_noise.yaw_rate"), std::string::npos);
 }

@@ -54,6 +54,15 @@ std::size_t index_of(const std::vector<std::string>& v, const std::string& x) {
   return static_cast<std::size_t>(std::find(v.begin(), v.end(), x) - v.begin());
 }
 
+/// The shipped battery with `from` replaced by `to` in its text.
+std::string battery_with(const std::string& from, const std::string& to) {
+  std::string text = shipped_scenario_text(kDefaultFieldBattery);
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
 std::vector<std::string> path_names(const FieldSpec& s) {
   std::vector<std::string> n;
   for (const auto& p : s.paths) n.push_back(p.name);
@@ -274,7 +283,8 @@ TEST(FieldCases, SensorsAreTheVesselsSetAndTheCurrentIsScaledAndAcrossTheStartTa
     EXPECT_DOUBLE_EQ(cs.mean.speed, cur.speed_fraction * v.nominal_speed);
     EXPECT_EQ(cs.varying(), cur.time_constant > 0.0);
     if (cs.active()) {
-      const PathPoint p0 = evaluate(sc.path, s.paths[at(c.at, FieldAxis::path)].start_theta);
+      const PathPoint p0 =
+          evaluate(sc.path, v.path_scale * s.paths[at(c.at, FieldAxis::path)].start_theta);
       EXPECT_NEAR(wrap_to_pi(cs.mean.direction - std::atan2(p0.dy, p0.dx) - kPi / 2), 0.0, 1e-9);
     }
     if (cs.varying()) {
@@ -301,6 +311,45 @@ TEST(FieldCases, DurationIsDistanceOverSpeedPlusMarginOverTheUnjudgedShare) {
   ASSERT_EQ(s.margin_time_constants, 2.0);
   EXPECT_EQ(c.speed, 1.0);
   EXPECT_EQ(c.duration, 195.0);
+}
+
+TEST(FieldCases, AVesselsPathScaleScalesItsMissionsStartsAndDurations) {
+  // The shipped battery with cybership2-diagonal sailing every mission at half size: the circle
+  // of radius 50 m at 25 m, the start 50 m off at 25 m, the 160 m sailed at 80 m, at 1x
+  // (0.2 m/s): duration ceil(((25 + 80) / 0.2 + 2 m11 / d11) / 0.8).
+  const fs::path file = scratch_dir("field_path_scale") / "battery.yaml";
+  write_text(file, battery_with("motion-capture-dropouts]}",
+                                "motion-capture-dropouts], path_scale: 0.5}"));
+  const FieldSpec s = read_field_spec(file.string(), {});
+  ASSERT_EQ(s.vessels[1].preset, "cybership2-diagonal");
+  ASSERT_EQ(s.vessels[1].path_scale, 0.5);
+  ASSERT_EQ(s.vessels[0].path_scale, 1.0);
+  const std::size_t circle = index_of(path_names(s), "circle");
+  ASSERT_EQ(s.paths[circle].length, 160.0);
+  const FieldCase c = field_case(s, find_case(s, 1, circle, 2, 0, 1));
+  const Scenario sc = field_case_scenario(s, c);
+  ASSERT_EQ(s.offsets[at(c.at, FieldAxis::offset)], 50.0);
+  ASSERT_TRUE(std::holds_alternative<CirclePath>(sc.path));
+  EXPECT_EQ(std::get<CirclePath>(sc.path).radius, 25.0);
+  const PathPoint p = evaluate(sc.path, initial_theta(sc.path, sc.initial.x, sc.initial.y));
+  EXPECT_NEAR(std::hypot(p.x - sc.initial.x, p.y - sc.initial.y), 25.0, 1e-6);
+  const VesselParams& m = sc.truth.params;
+  EXPECT_EQ(c.duration, std::ceil(((25.0 + 80.0) / 0.2 + 2.0 * m.m11 / m.d11) / 0.8));
+  // A corner mission's waypoints, fillet and acceptance radius at half size.
+  const FieldCase k = field_case(s, find_case(s, 1, index_of(path_names(s), "corner-90"), 0, 0));
+  const Scenario ks = field_case_scenario(s, k);
+  ASSERT_TRUE(std::holds_alternative<PolylinePath>(ks.path));
+  EXPECT_NEAR(
+      std::get<PolylinePath>(ks.path).length(),
+      0.5 *
+          [&] {
+            const FieldCase full =
+                field_case(s, find_case(s, 0, index_of(path_names(s), "corner-90"), 0, 0));
+            return std::get<PolylinePath>(field_case_scenario(s, full).path).length();
+          }(),
+      1e-6);
+  ASSERT_FALSE(ks.route.acceptance_radius.empty());
+  EXPECT_EQ(ks.route.acceptance_radius.front(), 2.5);
 }
 
 TEST(FieldCases, DisturbancesAreScaledToTheVesselsLimits) {
@@ -491,17 +540,6 @@ TEST(FieldJudge, EachCriterionFailsAlone) {
 
 // ================================================================== bad input
 
-namespace {
-/// The shipped battery with `from` replaced by `to` in its text.
-std::string battery_with(const std::string& from, const std::string& to) {
-  std::string text = shipped_scenario_text(kDefaultFieldBattery);
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
-}  // namespace
-
 TEST(FieldBadInput, LocatedMessageExit2AndNothingWritten) {
   const fs::path work = scratch_dir("field_bad");
   struct Bad {
@@ -520,6 +558,8 @@ TEST(FieldBadInput, LocatedMessageExit2AndNothingWritten) {
        "expected a sensor preset"},
       {"sensors: [perfect, motion-capture, motion-capture-dropouts]}",
        "sensors: [perfect, motion-capture]}", "field.vessels.1.sensors", "expected 3 sensor sets"},
+      {"motion-capture-dropouts]}", "motion-capture-dropouts], path_scale: 0}",
+       "field.vessels.1.path_scale", "expected"},
       {"{name: constant, speed: 0.2}", "{name: constant, speed: 0.2, speed_std: 0.1}",
        "field.currents.1.time_constant", "needs a time_constant"},
       {"{name: constant, speed: 0.2}", "{name: constant, speed: -0.2}", "field.currents.1.speed",

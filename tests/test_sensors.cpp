@@ -406,3 +406,18 @@ TEST(SensorModel, MeasuredSideslipIsTheTrueOneWithoutSensors) {
     }
   }
 }
+
+TEST(SensorNoiseInTheContext, TheControllerKnowsTheSensorsNoiseFiguresAndNothingWithoutSensors) {
+  // What an onboard computer has from its sensors' datasheets: the presets' noise figures.
+  const ControllerContext none = controller_context(load_scenario("paper/straight-weak", {}));
+  EXPECT_FALSE(none.measurement_noise.any());
+  const ControllerContext gnss =
+      controller_context(load_scenario("paper/straight-weak", {"sensors.preset=gnss-compass"}));
+  EXPECT_EQ(gnss.measurement_noise.position, 1.0);
+  EXPECT_NEAR(gnss.measurement_noise.heading, 0.75 * kPi / 180.0, 1e-15);
+  EXPECT_EQ(gnss.measurement_noise.velocity, 0.05);
+  EXPECT_EQ(gnss.measurement_noise.yaw_rate, 0.005);
+  const ControllerContext exact =
+      controller_context(load_scenario("paper/straight-weak", {"sensors.preset=perfect"}));
+  EXPECT_FALSE(exact.measurement_noise.any());  // channels on, each the truth
+}

@@ -32,14 +32,12 @@ field:
   vessels:
     - {preset: paper-usv, speed: 1.0, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1},  # the paper's u_d
        sensors: [perfect, rtk-gnss-compass, gnss-compass]}
-    # (choice) 0.2 m/s: a model-basin speed of the 1.255 m model ship, linear damping only. The
-    # model-basin hulls sail missions of a fifth of the size (path_scale: 20-40 m of path, the
-    # length of a basin such as NTNU's MCLab, 40 m; starts 0-40 m off the path).
+    # (choice) 0.2 m/s: a model-basin speed of the 1.255 m model ship, linear damping only
     - {preset: cybership2-diagonal, speed: 0.2, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1},
-       sensors: [perfect, motion-capture, motion-capture-dropouts], path_scale: 0.2}
+       sensors: [perfect, motion-capture, motion-capture-dropouts]}
     # the full model at its preset's nominal speed (docs/vessels.md)
     - {preset: cybership2, speed: 0.3, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1},
-       sensors: [perfect, motion-capture, motion-capture-dropouts], path_scale: 0.2}
+       sensors: [perfect, motion-capture, motion-capture-dropouts]}
     - {preset: otter, speed: 1.5,                 # its preset's nominal speed
        sensors: [perfect, rtk-gnss-compass, gnss-compass]}
   # Each path: a scenario path section (or a corner mission, generated), the distance sailed

@@ -331,9 +331,8 @@ std::string scaled_section(const std::string& section, double scale) {
   YAML::Node n = YAML::Load(section);
   const YAML::Node type = n["type"];
   if (type.IsDefined() && type.IsScalar() && type.Scalar() == "mission") return "";
-  for (const char* key :
-       {"x0", "y0", "amplitude", "wavelength", "cx", "cy", "radius", "corner_radius",
-        "acceptance_radius"})
+  for (const char* key : {"x0", "y0", "amplitude", "wavelength", "cx", "cy", "radius",
+                          "corner_radius", "acceptance_radius"})
     if (n[key].IsDefined() && n[key].IsScalar())
       n[key] = format_double(scale * n[key].as<double>());
   if (n["points"].IsDefined() && n["points"].IsSequence())

@@ -76,8 +76,7 @@ class AftcUnits {
   /// Any unit on: the law runs with these hooks; else as printed (NoUnits).
   bool any() const {
     return course_.on() || side_force_.on() || lag_.on() || guard_.on() || network_.on() ||
-           slowdown_.on() || rate_.on() || cross_.on() || filter_.on() ||
-           noise_.on();
+           slowdown_.on() || rate_.on() || cross_.on() || filter_.on() || noise_.on();
   }
 
   // The hooks of the law.
