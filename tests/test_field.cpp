@@ -13,6 +13,7 @@
 #include "coxswain/core/math.hpp"
 #include "coxswain/experiment/field.hpp"
 #include "coxswain/experiment/output.hpp"
+#include "coxswain/experiment/run.hpp"
 #include "coxswain/path/path.hpp"
 #include "coxswain/sensor/sensor_config.hpp"
 #include "coxswain/vessel/steady_state.hpp"
@@ -722,9 +723,10 @@ TEST(FieldRun, CaseRerunWritesTheRunOutputsWithTheBatteryRowsMetrics) {
 
 // The battery's goal on the test suite's reduced battery: AFTC with the scenario defaults (the
 // robust profile) succeeds on every feasible case; a failure prints the case and its rerun command.
-// What holds today is the part with perfect sensors in still water (the first test); the whole
-// goal, noisy sensors and currents included, is the disabled second test, which robust AFTC does
-// not meet yet (docs/field.md, "Results of the shipped build", gives the numbers).
+// What holds today: every case with perfect sensors in still water, and every still-water case
+// with noisy sensors but the full CyberShip II's (the first two tests); the whole goal, noisy
+// sensors and currents included, is the disabled last test, which robust AFTC does not meet yet
+// (docs/field.md, "Results of the shipped build", gives the numbers).
 namespace {
 
 const FieldResult& reduced_aftc() {
@@ -776,6 +778,42 @@ TEST(FieldRun, AftcSucceedsOnTheReducedBatterysCasesWithPerfectSensorsInStillWat
            r.spec.currents[c.at[std::size_t(FieldAxis::current)]].speed_fraction == 0.0;
   };
   EXPECT_GE(expect_success(r, still), 10u);
+}
+
+TEST(FieldRun, AftcSucceedsInStillWaterWithEverySensorSetButTheFullCyberShipsMotionCapture) {
+  // With noisy sensors the noise filter (docs/equations.md, "Noise filter") keeps both inputs
+  // below the activity bound: every feasible still-water case of the reduced battery succeeds
+  // with RTK and autonomous GNSS (paper-usv, Otter) and with motion capture on the diagonal
+  // CyberShip II. The full CyberShip II with motion capture does not hold 0.1 m on every one
+  // (docs/field.md, "Results of the shipped build").
+  const FieldResult& r = reduced_aftc();
+  ASSERT_TRUE(r.complete);
+  const auto still_noisy = [&](const FieldCase& c) {
+    return r.spec.case_value(FieldAxis::sensors, c.at) != "perfect" &&
+           r.spec.case_value(FieldAxis::vessel, c.at) != "cybership2" &&
+           r.spec.currents[c.at[std::size_t(FieldAxis::current)]].speed_fraction == 0.0;
+  };
+  EXPECT_GE(expect_success(r, still_noisy), 15u);
+}
+
+TEST(FieldRun, WithoutTheNoiseFilterTheInputsSweepTheirRangeUnderNoise) {
+  // The same cases with noise_filter = 0: d_hat and psi_dc'' unfiltered, the activity of at
+  // least one input beyond the 0.1 1/s bound on each, paper-usv with RTK on the circle (case
+  // 279) and the Otter with RTK on a corner (case 3909); with the filter both pass.
+  const FieldSpec& s = shipped();
+  for (const std::uint64_t i : {279u, 3909u}) {
+    SCOPED_TRACE("case " + std::to_string(i));
+    const FieldCase c = field_case(s, i);
+    ASSERT_EQ(s.case_value(FieldAxis::sensors, c.at), "rtk-gnss-compass");
+    Scenario sc = field_case_scenario(s, c);
+    const Metrics on = run_scenario(sc, "aftc").result.metrics;
+    EXPECT_LT(on.activity_tau_u, 0.1);
+    EXPECT_LT(on.activity_tau_r, 0.1);
+    EXPECT_LT(on.rms_ye_tail, 0.1);
+    sc.controller.aftc.noise_filter.noise_filter = 0.0;
+    const Metrics off = run_scenario(sc, "aftc").result.metrics;
+    EXPECT_GT(std::max(off.activity_tau_u, off.activity_tau_r), 0.1);
+  }
 }
 
 TEST(FieldRun, DISABLED_AftcWithTheScenarioDefaultsSucceedsOnTheWholeReducedBattery) {

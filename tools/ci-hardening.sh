@@ -7,7 +7,8 @@
 #      FUZZ_SECONDS (default 150)
 #   4. the env-gated long tests (COXSWAIN_LONG_TESTS=1: 100,000 s on the circle) in a Release build
 # Any test failure, sanitizer report, fuzzer crash, hang or leak fails the script. Every step is
-# timed (docs/reliability.md, "Hardening in CI").
+# timed (docs/reliability.md, "Hardening in CI"). The three sanitizer builds are unity builds, as
+# the Release one (tools/configure): half the compile time of a clean build.
 # Environment: JOBS (default nproc), FUZZ_SECONDS, BUILD_ROOT (default the repository root),
 # SKIP_ASAN=1 / SKIP_TSAN=1 / SKIP_FUZZ=1 / SKIP_LONG=1 to leave a step out.
 set -euo pipefail
@@ -34,7 +35,7 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 if [ "${SKIP_ASAN:-0}" != 1 ]; then
   step "ASan+UBSan build (gcc) in $asan_dir"
   # -O1 -g1: sanitizer reports with line numbers at a usable speed; assertions stay on.
-  cmake -S . -B "$asan_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  cmake -S . -B "$asan_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_UNITY_BUILD=ON \
         -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
         -DCOXSWAIN_SANITIZE=address,undefined -DCOXSWAIN_BUILD_BENCH=OFF >/dev/null
   cmake --build "$asan_dir" -j"$jobs"
@@ -46,7 +47,7 @@ fi
 
 if [ "${SKIP_TSAN:-0}" != 1 ]; then
   step "TSan build (gcc) in $tsan_dir and the multithreaded tests (campaigns)"
-  cmake -S . -B "$tsan_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  cmake -S . -B "$tsan_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_UNITY_BUILD=ON \
         -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
         -DCOXSWAIN_SANITIZE=thread -DCOXSWAIN_BUILD_BENCH=OFF >/dev/null
   cmake --build "$tsan_dir" -j"$jobs" --target coxswain_tests coxswain_cli
@@ -56,7 +57,7 @@ fi
 
 if [ "${SKIP_FUZZ:-0}" != 1 ]; then
   step "libFuzzer build (clang++-14) in $fuzz_dir"
-  cmake -S . -B "$fuzz_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  cmake -S . -B "$fuzz_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_UNITY_BUILD=ON \
         -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
         -DCOXSWAIN_SANITIZE=address,undefined -DCOXSWAIN_BUILD_FUZZ=ON \
         -DCOXSWAIN_BUILD_TESTS=OFF -DCOXSWAIN_BUILD_BENCH=OFF -DCOXSWAIN_BUILD_CLI=OFF >/dev/null
