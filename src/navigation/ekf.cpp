@@ -14,19 +14,14 @@ namespace {
 constexpr int N = NavigationEkf::kStates;
 using ConstMatrixMap = Eigen::Map<const Eigen::Matrix<double, N, N, Eigen::RowMajor>>;
 
-/// F - I of one prediction: 4 entries in each of the rows x, y, 1 in psi's, at most 4 in each
-/// of u, v, r.
+/// F - I of one prediction, by its structure: in each of the rows x and y the columns psi, u, v,
+/// r; in psi's the column r; with the nominal model in each of u, v, r the columns u, v, r and,
+/// with the unmodelled accelerations, that row's d. Every other entry of F - I is 0.
 struct Jacobian {
-  static constexpr int kCapacity = 21;
-  int n = 0;
-  int row[kCapacity], col[kCapacity];
-  double g[kCapacity];
-  void add(int i, int j, double v) {
-    row[n] = i;
-    col[n] = j;
-    g[n] = v;
-    ++n;
-  }
+  double pose[2][4];  // rows x, y; columns psi, u, v, r
+  double psi_r;       // row psi, column r
+  double vel[3][3];   // rows u, v, r; columns u, v, r (nominal model only)
+  double dist;        // rows u, v, r; column d_u, d_v, d_r respectively (with the disturbance)
 };
 
 /// The model of the header over one period h, with its Jacobian (F - I) when `jac` is given.
@@ -44,15 +39,15 @@ void step_model(const NavigationSettings& s, NavigationEkf::Vector& x, const Wre
   x[E::kY] += h * vy;
   x[E::kPsi] = wrap_to_pi(psi + h * r);
   if (jac) {
-    jac->add(E::kX, E::kPsi, -h * vy);
-    jac->add(E::kX, E::kU, h * c);
-    jac->add(E::kX, E::kV, -h * sn);
-    jac->add(E::kX, E::kR, -0.5 * h * h * vy);
-    jac->add(E::kY, E::kPsi, h * vx);
-    jac->add(E::kY, E::kU, h * sn);
-    jac->add(E::kY, E::kV, h * c);
-    jac->add(E::kY, E::kR, 0.5 * h * h * vx);
-    jac->add(E::kPsi, E::kR, h);
+    jac->pose[0][0] = -h * vy;
+    jac->pose[0][1] = h * c;
+    jac->pose[0][2] = -h * sn;
+    jac->pose[0][3] = -0.5 * h * h * vy;
+    jac->pose[1][0] = h * vx;
+    jac->pose[1][1] = h * sn;
+    jac->pose[1][2] = h * c;
+    jac->pose[1][3] = 0.5 * h * h * vx;
+    jac->psi_r = h;
   }
   if (s.model != NavigationModel::nominal) return;
   const VesselParams& p = s.nominal;
@@ -66,11 +61,9 @@ void step_model(const NavigationSettings& s, NavigationEkf::Vector& x, const Wre
       {-p.d11 / p.m11, p.m22 * r / p.m11, p.m22 * v / p.m11},
       {-p.m11 * r / p.m22, -p.d22 / p.m22, -p.m11 * u / p.m22},
       {(p.m11 - p.m22) * v / p.m33, (p.m11 - p.m22) * u / p.m33, -p.d33 / p.m33}};
-  const int rows[3] = {E::kU, E::kV, E::kR}, dcols[3] = {E::kDu, E::kDv, E::kDr};
-  for (int i = 0; i < 3; ++i) {
-    for (int k = 0; k < 3; ++k) jac->add(rows[i], rows[k], h * j[i][k]);
-    if (s.disturbance) jac->add(rows[i], dcols[i], h);
-  }
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) jac->vel[i][k] = h * j[i][k];
+  jac->dist = h;
 }
 
 bool finite_all(const double* a, int n) {
@@ -158,39 +151,67 @@ void NavigationEkf::propagate(const NavigationSettings& s, Vector& x, const Wren
 }
 
 bool NavigationEkf::predict(const Wrench& input) {
-  Jacobian jac;
-  step_model(s_, x_, input, &jac);
-  // P = F P F' + Q with F = I + G sparse and non-zero in the first kMoved rows only (the pose
-  // and velocity states): A = F P differs from P in those rows (A_i += g_ij P_j), and
-  // F P F' = A F' in those rows and columns (B_.i += g_ij A_.j); the rest of P stays.
+  Jacobian g{};
+  step_model(s_, x_, input, &g);
+  const bool nominal = s_.model == NavigationModel::nominal, dist = nominal && s_.disturbance;
+  // P = F P F' + Q with F = I + G, G non-zero in the rows of the pose and the velocities only
+  // (kMoved of them) and in the columns of Jacobian. A = F P differs from P in those rows,
+  // A_i = P_i + sum_j g_ij P_j; F P F' = A F' differs from A in those columns,
+  // B_.i = A_.i + sum_j g_ij A_.j; the rest of P stays. The sums run in the column order psi, u,
+  // v, r, d, written out for the compiler to vectorize along the rows.
   constexpr int kMoved = kR + 1;
+  const double* p = p_.data();
+  const auto row = [&](int i) { return p + i * N; };
   double a[kMoved][N];
-  for (int i = 0; i < kMoved; ++i)
-    for (int k = 0; k < N; ++k) a[i][k] = p_[i * N + k];
-  for (int e = 0; e < jac.n; ++e) {
-    const double* src = p_.data() + jac.col[e] * N;
-    const double g = jac.g[e];
-    double* row = a[jac.row[e]];
-    for (int k = 0; k < N; ++k) row[k] += g * src[k];
+  for (int i = kX; i <= kY; ++i) {
+    const double* gi = g.pose[i];
+    const double *pi = row(i), *ppsi = row(kPsi), *pu = row(kU), *pv = row(kV), *pr = row(kR);
+    for (int k = 0; k < N; ++k)
+      a[i][k] = pi[k] + gi[0] * ppsi[k] + gi[1] * pu[k] + gi[2] * pv[k] + gi[3] * pr[k];
   }
-  double b[kMoved][N];
-  for (int i = 0; i < kMoved; ++i)
-    for (int k = 0; k < N; ++k) b[i][k] = a[i][k];
-  for (int e = 0; e < jac.n; ++e) {
-    const int to = jac.row[e], from = jac.col[e];
-    const double g = jac.g[e];
-    for (int i = 0; i < kMoved; ++i) b[i][to] += g * a[i][from];
+  for (int k = 0; k < N; ++k) a[kPsi][k] = row(kPsi)[k] + g.psi_r * row(kR)[k];
+  for (int i = kU; i <= kR; ++i) {
+    const double *pi = row(i), *pu = row(kU), *pv = row(kV), *pr = row(kR);
+    const double* pd = row(kDu + (i - kU));
+    const double* gi = g.vel[i - kU];
+    if (dist)
+      for (int k = 0; k < N; ++k)
+        a[i][k] = pi[k] + gi[0] * pu[k] + gi[1] * pv[k] + gi[2] * pr[k] + g.dist * pd[k];
+    else if (nominal)
+      for (int k = 0; k < N; ++k)
+        a[i][k] = pi[k] + gi[0] * pu[k] + gi[1] * pv[k] + gi[2] * pr[k];
+    else
+      for (int k = 0; k < N; ++k) a[i][k] = pi[k];
   }
-  Matrix& p = p_;  // rows and columns 0 .. kMoved - 1 replaced, in place
+  double b[kMoved][kMoved];  // B's columns 0 .. kMoved - 1 in those rows (the others are A's)
+  for (int i = 0; i < kMoved; ++i) {
+    const double* ai = a[i];
+    for (int j = kX; j <= kY; ++j) {
+      const double* gj = g.pose[j];
+      b[i][j] = ai[j] + gj[0] * ai[kPsi] + gj[1] * ai[kU] + gj[2] * ai[kV] + gj[3] * ai[kR];
+    }
+    b[i][kPsi] = ai[kPsi] + g.psi_r * ai[kR];
+    for (int j = kU; j <= kR; ++j) {
+      const double* gj = g.vel[j - kU];
+      const double d = ai[kDu + (j - kU)];
+      if (dist)
+        b[i][j] = ai[j] + gj[0] * ai[kU] + gj[1] * ai[kV] + gj[2] * ai[kR] + g.dist * d;
+      else if (nominal)
+        b[i][j] = ai[j] + gj[0] * ai[kU] + gj[1] * ai[kV] + gj[2] * ai[kR];
+      else
+        b[i][j] = ai[j];
+    }
+  }
+  double* out = p_.data();  // rows and columns 0 .. kMoved - 1 replaced, in place
   for (int i = 0; i < kMoved; ++i) {
     for (int j = 0; j < i; ++j) {  // symmetric to the bit (A F' is so only up to rounding)
       const double v = 0.5 * (b[i][j] + b[j][i]);
-      p[i * N + j] = p[j * N + i] = v;
+      out[i * N + j] = out[j * N + i] = v;
     }
-    p[i * N + i] = b[i][i];
-    for (int j = kMoved; j < N; ++j) p[i * N + j] = p[j * N + i] = b[i][j];
+    out[i * N + i] = b[i][i];
+    for (int j = kMoved; j < N; ++j) out[i * N + j] = out[j * N + i] = a[i][j];
   }
-  for (int i = 0; i < N; ++i) p[i * N + i] += q_[i];
+  for (int i = 0; i < N; ++i) out[i * N + i] += q_[i];
   return plausible();  // healthy() checks the whole covariance
 }
 
