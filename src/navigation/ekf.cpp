@@ -218,23 +218,34 @@ bool NavigationEkf::predict(const Wrench& input) {
 template <int M>
 NavigationEkf::Fusion NavigationEkf::fuse(const double* z, const int* rows, const double* r_diag,
                                           bool heading) {
-  // rows: two state indices per component (the second -1 or a bias state): H's ones.
+  // rows: two state indices per component (the second -1 or a bias state): H's ones. Every
+  // vector below is stored per component along the states ([M][N]), so that the loops over the
+  // states run over contiguous doubles (and vectorize); P's column a is read as its row a (P is
+  // symmetric to the bit).
   for (int i = 0; i < M; ++i)
     if (!std::isfinite(z[i])) return Fusion::invalid;
   const int n = n_;
-  double nu[M], pht[N][M];  // innovation, P H'
+  double nu[M], pht[M][N] = {};  // innovation, P H' (component j's column as pht[j])
   for (int i = 0; i < M; ++i) {
     const int a = rows[2 * i], b = rows[2 * i + 1];
     nu[i] = z[i] - x_[a] - (b >= 0 ? x_[b] : 0.0);
-    for (int k = 0; k < N; ++k) pht[k][i] = p_[k * N + a] + (b >= 0 ? p_[k * N + b] : 0.0);
+    const double* pa = p_.data() + a * N;
+    if (b >= 0) {
+      const double* pb = p_.data() + b * N;
+      for (int k = 0; k < n; ++k) pht[i][k] = pa[k] + pb[k];
+    } else {
+      for (int k = 0; k < n; ++k) pht[i][k] = pa[k] + 0.0;
+    }
   }
   if (heading) nu[0] = wrap_to_pi(nu[0]);
-  double s[M][M];  // S = H P H' + R
+  double s[M][M], sr[M][M];  // S = H P H' + R and S - R
   for (int i = 0; i < M; ++i)
     for (int j = 0; j < M; ++j) {
       const int a = rows[2 * i], b = rows[2 * i + 1];
-      s[i][j] = pht[a][j] + (b >= 0 ? pht[b][j] : 0.0) + (i == j ? r_diag[i] : 0.0);
+      s[i][j] = pht[j][a] + (b >= 0 ? pht[j][b] : 0.0) + (i == j ? r_diag[i] : 0.0);
     }
+  for (int i = 0; i < M; ++i)
+    for (int j = 0; j < M; ++j) sr[i][j] = s[i][j] - (i == j ? r_diag[j] : 0.0);
   double si[M][M];
   if constexpr (M == 1) {
     si[0][0] = 1.0 / s[0][0];
@@ -251,35 +262,40 @@ NavigationEkf::Fusion NavigationEkf::fuse(const double* z, const int* rows, cons
   last_nis_ = nis;
   if (!std::isfinite(nis) || nis < 0.0) return Fusion::invalid;  // S not positive definite
   if (nis > gate_[M - 1]) return Fusion::rejected;
-  double k[N][M];  // K = P H' S^-1
-  for (int r = 0; r < n; ++r)
-    for (int j = 0; j < M; ++j) {
+  double k[M][N], kr[M][N];  // K = P H' S^-1 and K R
+  for (int j = 0; j < M; ++j)
+    for (int r = 0; r < n; ++r) {
       double acc = 0.0;
-      for (int i = 0; i < M; ++i) acc += pht[r][i] * si[i][j];
-      k[r][j] = acc;
+      for (int i = 0; i < M; ++i) acc += pht[i][r] * si[i][j];
+      k[j][r] = acc;
+      kr[j][r] = acc * r_diag[j];
     }
   for (int r = 0; r < n; ++r)
-    for (int j = 0; j < M; ++j) x_[r] += k[r][j] * nu[j];
+    for (int j = 0; j < M; ++j) x_[r] += k[j][r] * nu[j];
   x_[kPsi] = wrap_to_pi(x_[kPsi]);
   // Joseph form (I - K H) P (I - K H)' + K R K' (Bucy and Joseph 1968; Brown and Hwang 2012,
   // Introduction to Random Signals and Applied Kalman Filtering, sec. 4.2), element by element
   // over the upper triangle without forming A = (I - K H) P: with A H' = P H' - K (S - R),
   // P'_rc = A_rc - (A H')_r K_c' + K_r R K_c', A_rc = P_rc - K_r (P H')_c'. O(N^2 M).
-  double aht[N][M];
-  for (int r = 0; r < n; ++r)
-    for (int j = 0; j < M; ++j) {
-      double acc = pht[r][j];
-      for (int l = 0; l < M; ++l) acc -= k[r][l] * (s[l][j] - (l == j ? r_diag[j] : 0.0));
-      aht[r][j] = acc;
+  double aht[M][N];
+  for (int j = 0; j < M; ++j)
+    for (int r = 0; r < n; ++r) {
+      double acc = pht[j][r];
+      for (int l = 0; l < M; ++l) acc -= k[l][r] * sr[l][j];
+      aht[j][r] = acc;
     }
-  for (int r = 0; r < n; ++r)
+  double* p = p_.data();
+  for (int r = 0; r < n; ++r) {
+    double* row = p + r * N;
     for (int c = r; c < n; ++c) {
-      double v = p_[r * N + c];
+      double v = row[c];
       for (int j = 0; j < M; ++j)
-        v -= k[r][j] * pht[c][j] + aht[r][j] * k[c][j] - k[r][j] * r_diag[j] * k[c][j];
-      p_[r * N + c] = v;
-      p_[c * N + r] = v;  // the upper triangle mirrored: symmetric to the bit
+        v -= k[j][r] * pht[j][c] + aht[j][r] * k[j][c] - kr[j][r] * k[j][c];
+      row[c] = v;
     }
+  }
+  for (int r = 1; r < n; ++r)  // the upper triangle mirrored: symmetric to the bit
+    for (int c = 0; c < r; ++c) p[r * N + c] = p[c * N + r];
   return Fusion::fused;
 }
 
