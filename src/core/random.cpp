@@ -2,6 +2,7 @@
 // (CMakeLists.txt) so that no a * b + c becomes a fused multiply-add.
 #include "coxswain/core/random.hpp"
 
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -65,37 +66,20 @@ double sample_uniform(Rng& rng, double a, double b) {
   return v > b ? b : v;  // a rounding up to b is the only way out of [a, b)
 }
 
-double sample_normal(Rng& rng, double mean, double sd) {
-  double u = 0.0, v = 0.0, s = 0.0;
-  do {
-    u = 2.0 * rng.uniform01() - 1.0;
-    v = 2.0 * rng.uniform01() - 1.0;
-    const double uu = u * u;
-    const double vv = v * v;
-    s = uu + vv;
-  } while (s >= 1.0 || s == 0.0);
-  const double l = portable_log(s);
-  const double m2l = -2.0 * l;
-  const double q = m2l / s;
-  const double z = u * std::sqrt(q);  // sqrt is correctly rounded (IEEE 754)
-  const double scaled = sd * z;
-  return mean + scaled;
-}
+namespace {
 
-std::uint64_t sample_index(Rng& rng, std::uint64_t n) {
-  const std::uint64_t max = std::numeric_limits<std::uint64_t>::max();
-  const std::uint64_t limit = max - (max % n + 1) % n;  // largest multiple of n, minus one
-  std::uint64_t x = rng.next();
-  while (x > limit) x = rng.next();
-  return x % n;
-}
-
-double portable_log(double x) {
-  if (std::isnan(x) || x < 0.0) return std::numeric_limits<double>::quiet_NaN();
-  if (x == 0.0) return -std::numeric_limits<double>::infinity();
-  if (std::isinf(x)) return x;
-  int e = 0;
-  double m = std::frexp(x, &e);  // exact: x = m 2^e, m in [0.5, 1)
+/// portable_log() of a finite x > 0.
+double log_positive(double x) {
+  // x = m 2^e, m in [0.5, 1), exactly as std::frexp has it: from the bits of a normal x (its
+  // exponent field and its significand under the exponent of 0.5), by frexp for a subnormal one.
+  const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
+  const int field = static_cast<int>(bits >> 52) & 0x7ff;
+  int e = field - 1022;
+  double m = 0.0;
+  if (field != 0)
+    m = std::bit_cast<double>((bits & 0x000fffffffffffffULL) | 0x3fe0000000000000ULL);
+  else
+    m = std::frexp(x, &e);
   if (m < 0.70710678118654752440) {
     m = m * 2.0;  // exact
     e -= 1;
@@ -128,6 +112,40 @@ double portable_log(double x) {
   const double head = diff - f;
   const double hi = de * kLn2Hi;
   return hi - head;
+}
+
+}  // namespace
+
+double sample_normal(Rng& rng, double mean, double sd) {
+  double u = 0.0, v = 0.0, s = 0.0;
+  do {
+    u = 2.0 * rng.uniform01() - 1.0;
+    v = 2.0 * rng.uniform01() - 1.0;
+    const double uu = u * u;
+    const double vv = v * v;
+    s = uu + vv;
+  } while (s >= 1.0 || s == 0.0);
+  const double l = log_positive(s);  // s in (0, 1): portable_log(s) without its checks
+  const double m2l = -2.0 * l;
+  const double q = m2l / s;
+  const double z = u * std::sqrt(q);  // sqrt is correctly rounded (IEEE 754)
+  const double scaled = sd * z;
+  return mean + scaled;
+}
+
+std::uint64_t sample_index(Rng& rng, std::uint64_t n) {
+  const std::uint64_t max = std::numeric_limits<std::uint64_t>::max();
+  const std::uint64_t limit = max - (max % n + 1) % n;  // largest multiple of n, minus one
+  std::uint64_t x = rng.next();
+  while (x > limit) x = rng.next();
+  return x % n;
+}
+
+double portable_log(double x) {
+  if (std::isnan(x) || x < 0.0) return std::numeric_limits<double>::quiet_NaN();
+  if (x == 0.0) return -std::numeric_limits<double>::infinity();
+  if (std::isinf(x)) return x;
+  return log_positive(x);
 }
 
 }  // namespace coxswain

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "coxswain/core/math.hpp"
@@ -225,16 +226,16 @@ NavigationEkf::Fusion NavigationEkf::fuse(const double* z, const int* rows, cons
   for (int i = 0; i < M; ++i)
     if (!std::isfinite(z[i])) return Fusion::invalid;
   const int n = n_;
-  double nu[M], pht[M][N] = {};  // innovation, P H' (component j's column as pht[j])
+  double nu[M], pht[M][N];  // innovation, P H' (component j's column as pht[j])
   for (int i = 0; i < M; ++i) {
     const int a = rows[2 * i], b = rows[2 * i + 1];
     nu[i] = z[i] - x_[a] - (b >= 0 ? x_[b] : 0.0);
     const double* pa = p_.data() + a * N;
-    if (b >= 0) {
+    if (b >= 0) {  // every state (those off give 0): a fixed count of contiguous doubles
       const double* pb = p_.data() + b * N;
-      for (int k = 0; k < n; ++k) pht[i][k] = pa[k] + pb[k];
+      for (int k = 0; k < N; ++k) pht[i][k] = pa[k] + pb[k];
     } else {
-      for (int k = 0; k < n; ++k) pht[i][k] = pa[k] + 0.0;
+      for (int k = 0; k < N; ++k) pht[i][k] = pa[k] + 0.0;
     }
   }
   if (heading) nu[0] = wrap_to_pi(nu[0]);
@@ -355,9 +356,13 @@ void NavigationEkf::restart_yaw_rate(double r) {
 }
 
 bool NavigationEkf::plausible() const {
+  // Finite is |a| <= the largest double (false for NaN): comparisons and no branch per state.
+  constexpr double kMax = std::numeric_limits<double>::max();
   bool ok = true;
-  for (int i = 0; i < N; ++i)
-    ok &= std::isfinite(x_[i]) && p_[i * N + i] > 0.0 && std::isfinite(p_[i * N + i]);
+  for (int i = 0; i < N; ++i) {
+    const double d = p_[i * N + i];
+    ok &= (std::abs(x_[i]) <= kMax) & (d > 0.0) & (d <= kMax);
+  }
   return ok;
 }
 

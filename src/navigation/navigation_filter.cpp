@@ -86,12 +86,15 @@ void NavigationFilter::add(NavigationChannel c, long taken, double a, double b) 
   }
   // Kept in the order taken (a channel's samples arrive in order; one that does not is placed).
   const std::size_t n = p.ring.size();
+  const auto at = [&](std::size_t i) -> Sample& {  // i < 2 n: no division
+    return p.ring[p.head + i < n ? p.head + i : p.head + i - n];
+  };
   std::size_t pos = p.count;
-  while (pos > 0 && p.ring[(p.head + pos - 1) % n].period > taken) {
-    p.ring[(p.head + pos) % n] = p.ring[(p.head + pos - 1) % n];
+  while (pos > 0 && at(pos - 1).period > taken) {
+    at(pos) = at(pos - 1);
     --pos;
   }
-  p.ring[(p.head + pos) % n] = Sample{taken, a, b};
+  at(pos) = Sample{taken, a, b};
   ++p.count;
 }
 
@@ -140,7 +143,7 @@ void NavigationFilter::fuse_due(int channel) {
     } else {
       ++st.late;  // (not reached: add() refuses a sample the horizon has passed)
     }
-    p.head = (p.head + 1) % n;
+    p.head = p.head + 1 == n ? 0 : p.head + 1;
     --p.count;
   }
 }
