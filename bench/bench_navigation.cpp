@@ -28,8 +28,8 @@ NavigationSettings settings_for(const char* preset) {
 /// A slow turn at 1.5 m/s: the state at period k.
 VesselState turning(long k) {
   const double t = static_cast<double>(k) * kH;
-  return {1.5 * t, 0.2 * std::sin(0.1 * t), 0.3 + 0.05 * std::sin(0.2 * t), 1.5, 0.1,
-          0.01 * std::cos(0.2 * t)};
+  return {1.5 * t, 0.2 * std::sin(0.1 * t), 0.3 + 0.05 * std::sin(0.2 * t), 1.5,
+          0.1,     0.01 * std::cos(0.2 * t)};
 }
 
 Measurement as_fix(const VesselState& s) {

@@ -115,6 +115,20 @@ TEST(CampaignSampling, PortableLogWithinOneUlpOfStdLog) {
   EXPECT_LE(worst, 1.0);
 }
 
+TEST(CampaignSampling, PortableLogOfSubnormalsAndPowersOfTwoIsWithinOneUlp) {
+  // The subnormals take frexp's way, the normal doubles their bits'; powers of two are exact.
+  double worst = 0;
+  for (double x : {4.9406564584124654e-324, 1e-320, 2.2250738585072009e-308, 1e-310})
+    worst = std::max(worst, ulp_distance(portable_log(x), std::log(x)));
+  EXPECT_LE(worst, 1.0);
+  for (int e = -1074; e <= 1023; ++e) {
+    const double x = std::ldexp(1.0, e);
+    ASSERT_LE(ulp_distance(portable_log(x), std::log(x)), 1.0) << "2^" << e;
+  }
+  const double big = std::numeric_limits<double>::max();
+  EXPECT_LE(ulp_distance(portable_log(big), std::log(big)), 1.0);
+}
+
 TEST(CampaignSampling, GoldenSamplesAreTheSameEverywhere) {
   // These exact values are what every platform must produce (xoshiro256**, SplitMix64 keys,
   // portable normal sampling). A change here changes every campaign's samples: bump the format.

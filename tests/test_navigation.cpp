@@ -591,6 +591,67 @@ TEST(NavigationScenario, FilterWithoutSensorsIsAllowedWithAWarning) {
   EXPECT_TRUE(warned);
 }
 
+TEST(NavigationEkf, PredictionOfADenseCovarianceIsFPFtPlusQ) {
+  // P = F P F' + Q on a covariance coupling every pair of states (the prediction touches only the
+  // rows and columns F moves): F from central differences of the model, Q the process noise,
+  // for both models.
+  for (NavigationModel model : {NavigationModel::nominal, NavigationModel::kinematic}) {
+    NavigationSettings s = test_settings();
+    s.model = model;
+    s.disturbance = model == NavigationModel::nominal;
+    s.gyro_bias = s.gnss_bias = true;
+    s.gyro_bias_sd = s.gnss_bias_sd = 1.0;
+    NavigationEkf ekf(s);
+    constexpr int N = NavigationEkf::kStates;
+    NavigationEkf::Vector x0{};
+    const double values[N] = {3.0, -4.0, 0.8, 1.4, -0.2, 0.15, 0.05, -0.03, 0.01, 0.001, 0.5, -0.5};
+    std::copy(values, values + N, x0.begin());
+    Eigen::Matrix<double, N, N> a;
+    Rng rng(7);
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j) a(i, j) = sample_uniform(rng, -1.0, 1.0);
+    const Eigen::Matrix<double, N, N> p0 =
+        a * a.transpose() + Eigen::Matrix<double, N, N>::Identity();
+    NavigationEkf::Matrix p{};
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j) p[i * N + j] = p0(std::max(i, j), std::min(i, j));
+    ekf.set(x0, p);
+    const Wrench tau{30.0, -8.0};
+    ASSERT_TRUE(ekf.predict(tau));
+    Eigen::Matrix<double, N, N> f;
+    for (int j = 0; j < N; ++j) {
+      NavigationEkf::Vector up = x0, down = x0;
+      constexpr double e = 1e-6;
+      up[j] += e;
+      down[j] -= e;
+      NavigationEkf::propagate(s, up, tau);
+      NavigationEkf::propagate(s, down, tau);
+      for (int i = 0; i < N; ++i) {
+        double d = up[i] - down[i];
+        if (i == NavigationEkf::kPsi) d = wrap_to_pi(d);
+        f(i, j) = d / (2 * e);
+      }
+    }
+    Eigen::Matrix<double, N, N> q = Eigen::Matrix<double, N, N>::Zero();
+    const double h = s.control_period;
+    q(3, 3) = q(4, 4) = s.accel_noise * s.accel_noise * h;
+    q(5, 5) = s.yaw_accel_noise * s.yaw_accel_noise * h;
+    if (s.disturbance) {
+      q(6, 6) = q(7, 7) = s.disturbance_walk * s.disturbance_walk * h;
+      q(8, 8) = s.yaw_disturbance_walk * s.yaw_disturbance_walk * h;
+    }
+    q(9, 9) = s.gyro_bias_random_walk * s.gyro_bias_random_walk * h;
+    q(10, 10) = q(11, 11) = s.gnss_bias_random_walk * s.gnss_bias_random_walk * h;
+    const Eigen::Matrix<double, N, N> expected = f * p0 * f.transpose() + q;
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j) {
+        EXPECT_NEAR(ekf.covariance(i, j), expected(i, j), 1e-8 * (1.0 + std::abs(expected(i, j))))
+            << i << ", " << j;
+        EXPECT_EQ(ekf.covariance(i, j), ekf.covariance(j, i)) << i << ", " << j;
+      }
+  }
+}
+
 TEST(NavigationEkf, CovariancePredictionUsesTheModelsJacobian) {
   // F F' from central differences of the model against (P' - Q) / delta for P = delta I: the
   // prediction's Jacobian is the model's, with every state on.

@@ -179,8 +179,7 @@ bool NavigationEkf::predict(const Wrench& input) {
       for (int k = 0; k < N; ++k)
         a[i][k] = pi[k] + gi[0] * pu[k] + gi[1] * pv[k] + gi[2] * pr[k] + g.dist * pd[k];
     else if (nominal)
-      for (int k = 0; k < N; ++k)
-        a[i][k] = pi[k] + gi[0] * pu[k] + gi[1] * pv[k] + gi[2] * pr[k];
+      for (int k = 0; k < N; ++k) a[i][k] = pi[k] + gi[0] * pu[k] + gi[1] * pv[k] + gi[2] * pr[k];
     else
       for (int k = 0; k < N; ++k) a[i][k] = pi[k];
   }
