@@ -36,6 +36,32 @@ NavigationSettings test_settings(long horizon_periods = 0) {
   return s;
 }
 
+/// A state with every component non-zero: every entry of the model's Jacobian is exercised.
+NavigationEkf::Vector busy_state() {
+  return {3.0, -4.0, 0.8, 1.4, -0.2, 0.15, 0.05, -0.03, 0.01, 0.001, 0.5, -0.5};
+}
+
+/// The model's Jacobian F at x0 with input tau, by central differences of propagate().
+Eigen::Matrix<double, NavigationEkf::kStates, NavigationEkf::kStates> model_jacobian(
+    const NavigationSettings& s, const NavigationEkf::Vector& x0, const Wrench& tau) {
+  constexpr int N = NavigationEkf::kStates;
+  Eigen::Matrix<double, N, N> f;
+  for (int j = 0; j < N; ++j) {
+    NavigationEkf::Vector up = x0, down = x0;
+    constexpr double e = 1e-6;
+    up[j] += e;
+    down[j] -= e;
+    NavigationEkf::propagate(s, up, tau);
+    NavigationEkf::propagate(s, down, tau);
+    for (int i = 0; i < N; ++i) {
+      double d = up[i] - down[i];
+      if (i == NavigationEkf::kPsi) d = wrap_to_pi(d);
+      f(i, j) = d / (2 * e);
+    }
+  }
+  return f;
+}
+
 /// A smooth turning truth: surge 1.5 m/s, sway 0.1 m/s, a yaw rate that swings +-0.05 rad/s.
 struct TurningTruth {
   std::vector<VesselState> at;
@@ -603,9 +629,7 @@ TEST(NavigationEkf, PredictionOfADenseCovarianceIsFPFtPlusQ) {
     s.gyro_bias_sd = s.gnss_bias_sd = 1.0;
     NavigationEkf ekf(s);
     constexpr int N = NavigationEkf::kStates;
-    NavigationEkf::Vector x0{};
-    const double values[N] = {3.0, -4.0, 0.8, 1.4, -0.2, 0.15, 0.05, -0.03, 0.01, 0.001, 0.5, -0.5};
-    std::copy(values, values + N, x0.begin());
+    const NavigationEkf::Vector x0 = busy_state();
     Eigen::Matrix<double, N, N> a;
     Rng rng(7);
     for (int i = 0; i < N; ++i)
@@ -618,20 +642,7 @@ TEST(NavigationEkf, PredictionOfADenseCovarianceIsFPFtPlusQ) {
     ekf.set(x0, p);
     const Wrench tau{30.0, -8.0};
     ASSERT_TRUE(ekf.predict(tau));
-    Eigen::Matrix<double, N, N> f;
-    for (int j = 0; j < N; ++j) {
-      NavigationEkf::Vector up = x0, down = x0;
-      constexpr double e = 1e-6;
-      up[j] += e;
-      down[j] -= e;
-      NavigationEkf::propagate(s, up, tau);
-      NavigationEkf::propagate(s, down, tau);
-      for (int i = 0; i < N; ++i) {
-        double d = up[i] - down[i];
-        if (i == NavigationEkf::kPsi) d = wrap_to_pi(d);
-        f(i, j) = d / (2 * e);
-      }
-    }
+    const Eigen::Matrix<double, N, N> f = model_jacobian(s, x0, tau);
     Eigen::Matrix<double, N, N> q = Eigen::Matrix<double, N, N>::Zero();
     const double h = s.control_period;
     q(3, 3) = q(4, 4) = s.accel_noise * s.accel_noise * h;
@@ -662,29 +673,14 @@ TEST(NavigationEkf, CovariancePredictionUsesTheModelsJacobian) {
   s.gyro_bias_sd = s.gnss_bias_sd = 1.0;
   NavigationEkf ekf(s);
   constexpr int N = NavigationEkf::kStates;
-  NavigationEkf::Vector x0{};
-  const double values[N] = {3.0, -4.0, 0.8, 1.4, -0.2, 0.15, 0.05, -0.03, 0.01, 0.001, 0.5, -0.5};
-  std::copy(values, values + N, x0.begin());
+  const NavigationEkf::Vector x0 = busy_state();
   constexpr double kDelta = 1e-6;
   NavigationEkf::Matrix p{};
   for (int i = 0; i < N; ++i) p[i * N + i] = kDelta;
   ekf.set(x0, p);
   const Wrench tau{30.0, -8.0};
   ASSERT_TRUE(ekf.predict(tau));
-  Eigen::Matrix<double, N, N> f;
-  for (int j = 0; j < N; ++j) {
-    NavigationEkf::Vector a = x0, b = x0;
-    constexpr double e = 1e-6;
-    a[j] += e;
-    b[j] -= e;
-    NavigationEkf::propagate(s, a, tau);
-    NavigationEkf::propagate(s, b, tau);
-    for (int i = 0; i < N; ++i) {
-      double d = a[i] - b[i];
-      if (i == NavigationEkf::kPsi) d = wrap_to_pi(d);
-      f(i, j) = d / (2 * e);
-    }
-  }
+  const Eigen::Matrix<double, N, N> f = model_jacobian(s, x0, tau);
   const Eigen::Matrix<double, N, N> ff = f * f.transpose();
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < N; ++j)
