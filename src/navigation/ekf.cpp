@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "coxswain/core/math.hpp"
@@ -14,19 +15,14 @@ namespace {
 constexpr int N = NavigationEkf::kStates;
 using ConstMatrixMap = Eigen::Map<const Eigen::Matrix<double, N, N, Eigen::RowMajor>>;
 
-/// F - I of one prediction: 4 entries in each of the rows x, y, 1 in psi's, at most 4 in each
-/// of u, v, r.
+/// F - I of one prediction, by its structure: in each of the rows x and y the columns psi, u, v,
+/// r; in psi's the column r; with the nominal model in each of u, v, r the columns u, v, r and,
+/// with the unmodelled accelerations, that row's d. Every other entry of F - I is 0.
 struct Jacobian {
-  static constexpr int kCapacity = 21;
-  int n = 0;
-  int row[kCapacity], col[kCapacity];
-  double g[kCapacity];
-  void add(int i, int j, double v) {
-    row[n] = i;
-    col[n] = j;
-    g[n] = v;
-    ++n;
-  }
+  double pose[2][4];  // rows x, y; columns psi, u, v, r
+  double psi_r;       // row psi, column r
+  double vel[3][3];   // rows u, v, r; columns u, v, r (nominal model only)
+  double dist;        // rows u, v, r; column d_u, d_v, d_r respectively (with the disturbance)
 };
 
 /// The model of the header over one period h, with its Jacobian (F - I) when `jac` is given.
@@ -44,15 +40,15 @@ void step_model(const NavigationSettings& s, NavigationEkf::Vector& x, const Wre
   x[E::kY] += h * vy;
   x[E::kPsi] = wrap_to_pi(psi + h * r);
   if (jac) {
-    jac->add(E::kX, E::kPsi, -h * vy);
-    jac->add(E::kX, E::kU, h * c);
-    jac->add(E::kX, E::kV, -h * sn);
-    jac->add(E::kX, E::kR, -0.5 * h * h * vy);
-    jac->add(E::kY, E::kPsi, h * vx);
-    jac->add(E::kY, E::kU, h * sn);
-    jac->add(E::kY, E::kV, h * c);
-    jac->add(E::kY, E::kR, 0.5 * h * h * vx);
-    jac->add(E::kPsi, E::kR, h);
+    jac->pose[0][0] = -h * vy;
+    jac->pose[0][1] = h * c;
+    jac->pose[0][2] = -h * sn;
+    jac->pose[0][3] = -0.5 * h * h * vy;
+    jac->pose[1][0] = h * vx;
+    jac->pose[1][1] = h * sn;
+    jac->pose[1][2] = h * c;
+    jac->pose[1][3] = 0.5 * h * h * vx;
+    jac->psi_r = h;
   }
   if (s.model != NavigationModel::nominal) return;
   const VesselParams& p = s.nominal;
@@ -66,11 +62,9 @@ void step_model(const NavigationSettings& s, NavigationEkf::Vector& x, const Wre
       {-p.d11 / p.m11, p.m22 * r / p.m11, p.m22 * v / p.m11},
       {-p.m11 * r / p.m22, -p.d22 / p.m22, -p.m11 * u / p.m22},
       {(p.m11 - p.m22) * v / p.m33, (p.m11 - p.m22) * u / p.m33, -p.d33 / p.m33}};
-  const int rows[3] = {E::kU, E::kV, E::kR}, dcols[3] = {E::kDu, E::kDv, E::kDr};
-  for (int i = 0; i < 3; ++i) {
-    for (int k = 0; k < 3; ++k) jac->add(rows[i], rows[k], h * j[i][k]);
-    if (s.disturbance) jac->add(rows[i], dcols[i], h);
-  }
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) jac->vel[i][k] = h * j[i][k];
+  jac->dist = h;
 }
 
 bool finite_all(const double* a, int n) {
@@ -158,62 +152,100 @@ void NavigationEkf::propagate(const NavigationSettings& s, Vector& x, const Wren
 }
 
 bool NavigationEkf::predict(const Wrench& input) {
-  Jacobian jac;
-  step_model(s_, x_, input, &jac);
-  // P = F P F' + Q with F = I + G sparse and non-zero in the first kMoved rows only (the pose
-  // and velocity states): A = F P differs from P in those rows (A_i += g_ij P_j), and
-  // F P F' = A F' in those rows and columns (B_.i += g_ij A_.j); the rest of P stays.
+  Jacobian g{};
+  step_model(s_, x_, input, &g);
+  const bool nominal = s_.model == NavigationModel::nominal, dist = nominal && s_.disturbance;
+  // P = F P F' + Q with F = I + G, G non-zero in the rows of the pose and the velocities only
+  // (kMoved of them) and in the columns of Jacobian. A = F P differs from P in those rows,
+  // A_i = P_i + sum_j g_ij P_j; F P F' = A F' differs from A in those columns,
+  // B_.i = A_.i + sum_j g_ij A_.j; the rest of P stays. The sums run in the column order psi, u,
+  // v, r, d, written out for the compiler to vectorize along the rows.
   constexpr int kMoved = kR + 1;
+  const double* p = p_.data();
+  const auto row = [&](int i) { return p + i * N; };
   double a[kMoved][N];
-  for (int i = 0; i < kMoved; ++i)
-    for (int k = 0; k < N; ++k) a[i][k] = p_[i * N + k];
-  for (int e = 0; e < jac.n; ++e) {
-    const double* src = p_.data() + jac.col[e] * N;
-    const double g = jac.g[e];
-    double* row = a[jac.row[e]];
-    for (int k = 0; k < N; ++k) row[k] += g * src[k];
+  for (int i = kX; i <= kY; ++i) {
+    const double* gi = g.pose[i];
+    const double *pi = row(i), *ppsi = row(kPsi), *pu = row(kU), *pv = row(kV), *pr = row(kR);
+    for (int k = 0; k < N; ++k)
+      a[i][k] = pi[k] + gi[0] * ppsi[k] + gi[1] * pu[k] + gi[2] * pv[k] + gi[3] * pr[k];
   }
-  double b[kMoved][N];
-  for (int i = 0; i < kMoved; ++i)
-    for (int k = 0; k < N; ++k) b[i][k] = a[i][k];
-  for (int e = 0; e < jac.n; ++e) {
-    const int to = jac.row[e], from = jac.col[e];
-    const double g = jac.g[e];
-    for (int i = 0; i < kMoved; ++i) b[i][to] += g * a[i][from];
+  for (int k = 0; k < N; ++k) a[kPsi][k] = row(kPsi)[k] + g.psi_r * row(kR)[k];
+  for (int i = kU; i <= kR; ++i) {
+    const double *pi = row(i), *pu = row(kU), *pv = row(kV), *pr = row(kR);
+    const double* pd = row(kDu + (i - kU));
+    const double* gi = g.vel[i - kU];
+    if (dist)
+      for (int k = 0; k < N; ++k)
+        a[i][k] = pi[k] + gi[0] * pu[k] + gi[1] * pv[k] + gi[2] * pr[k] + g.dist * pd[k];
+    else if (nominal)
+      for (int k = 0; k < N; ++k) a[i][k] = pi[k] + gi[0] * pu[k] + gi[1] * pv[k] + gi[2] * pr[k];
+    else
+      for (int k = 0; k < N; ++k) a[i][k] = pi[k];
   }
-  Matrix& p = p_;  // rows and columns 0 .. kMoved - 1 replaced, in place
+  double b[kMoved][kMoved];  // B's columns 0 .. kMoved - 1 in those rows (the others are A's)
+  for (int i = 0; i < kMoved; ++i) {
+    const double* ai = a[i];
+    for (int j = kX; j <= kY; ++j) {
+      const double* gj = g.pose[j];
+      b[i][j] = ai[j] + gj[0] * ai[kPsi] + gj[1] * ai[kU] + gj[2] * ai[kV] + gj[3] * ai[kR];
+    }
+    b[i][kPsi] = ai[kPsi] + g.psi_r * ai[kR];
+    for (int j = kU; j <= kR; ++j) {
+      const double* gj = g.vel[j - kU];
+      const double d = ai[kDu + (j - kU)];
+      if (dist)
+        b[i][j] = ai[j] + gj[0] * ai[kU] + gj[1] * ai[kV] + gj[2] * ai[kR] + g.dist * d;
+      else if (nominal)
+        b[i][j] = ai[j] + gj[0] * ai[kU] + gj[1] * ai[kV] + gj[2] * ai[kR];
+      else
+        b[i][j] = ai[j];
+    }
+  }
+  double* out = p_.data();  // rows and columns 0 .. kMoved - 1 replaced, in place
   for (int i = 0; i < kMoved; ++i) {
     for (int j = 0; j < i; ++j) {  // symmetric to the bit (A F' is so only up to rounding)
       const double v = 0.5 * (b[i][j] + b[j][i]);
-      p[i * N + j] = p[j * N + i] = v;
+      out[i * N + j] = out[j * N + i] = v;
     }
-    p[i * N + i] = b[i][i];
-    for (int j = kMoved; j < N; ++j) p[i * N + j] = p[j * N + i] = b[i][j];
+    out[i * N + i] = b[i][i];
+    for (int j = kMoved; j < N; ++j) out[i * N + j] = out[j * N + i] = a[i][j];
   }
-  for (int i = 0; i < N; ++i) p[i * N + i] += q_[i];
+  for (int i = 0; i < N; ++i) out[i * N + i] += q_[i];
   return plausible();  // healthy() checks the whole covariance
 }
 
 template <int M>
 NavigationEkf::Fusion NavigationEkf::fuse(const double* z, const int* rows, const double* r_diag,
                                           bool heading) {
-  // rows: two state indices per component (the second -1 or a bias state): H's ones.
+  // rows: two state indices per component (the second -1 or a bias state): H's ones. Every
+  // vector below is stored per component along the states ([M][N]), so that the loops over the
+  // states run over contiguous doubles (and vectorize); P's column a is read as its row a (P is
+  // symmetric to the bit).
   for (int i = 0; i < M; ++i)
     if (!std::isfinite(z[i])) return Fusion::invalid;
   const int n = n_;
-  double nu[M], pht[N][M];  // innovation, P H'
+  double nu[M], pht[M][N];  // innovation, P H' (component j's column as pht[j])
   for (int i = 0; i < M; ++i) {
     const int a = rows[2 * i], b = rows[2 * i + 1];
     nu[i] = z[i] - x_[a] - (b >= 0 ? x_[b] : 0.0);
-    for (int k = 0; k < N; ++k) pht[k][i] = p_[k * N + a] + (b >= 0 ? p_[k * N + b] : 0.0);
+    const double* pa = p_.data() + a * N;
+    if (b >= 0) {  // every state (those off give 0): a fixed count of contiguous doubles
+      const double* pb = p_.data() + b * N;
+      for (int k = 0; k < N; ++k) pht[i][k] = pa[k] + pb[k];
+    } else {
+      for (int k = 0; k < N; ++k) pht[i][k] = pa[k] + 0.0;
+    }
   }
   if (heading) nu[0] = wrap_to_pi(nu[0]);
-  double s[M][M];  // S = H P H' + R
+  double s[M][M], sr[M][M];  // S = H P H' + R and S - R
   for (int i = 0; i < M; ++i)
     for (int j = 0; j < M; ++j) {
       const int a = rows[2 * i], b = rows[2 * i + 1];
-      s[i][j] = pht[a][j] + (b >= 0 ? pht[b][j] : 0.0) + (i == j ? r_diag[i] : 0.0);
+      s[i][j] = pht[j][a] + (b >= 0 ? pht[j][b] : 0.0) + (i == j ? r_diag[i] : 0.0);
     }
+  for (int i = 0; i < M; ++i)
+    for (int j = 0; j < M; ++j) sr[i][j] = s[i][j] - (i == j ? r_diag[j] : 0.0);
   double si[M][M];
   if constexpr (M == 1) {
     si[0][0] = 1.0 / s[0][0];
@@ -230,35 +262,40 @@ NavigationEkf::Fusion NavigationEkf::fuse(const double* z, const int* rows, cons
   last_nis_ = nis;
   if (!std::isfinite(nis) || nis < 0.0) return Fusion::invalid;  // S not positive definite
   if (nis > gate_[M - 1]) return Fusion::rejected;
-  double k[N][M];  // K = P H' S^-1
-  for (int r = 0; r < n; ++r)
-    for (int j = 0; j < M; ++j) {
+  double k[M][N], kr[M][N];  // K = P H' S^-1 and K R
+  for (int j = 0; j < M; ++j)
+    for (int r = 0; r < n; ++r) {
       double acc = 0.0;
-      for (int i = 0; i < M; ++i) acc += pht[r][i] * si[i][j];
-      k[r][j] = acc;
+      for (int i = 0; i < M; ++i) acc += pht[i][r] * si[i][j];
+      k[j][r] = acc;
+      kr[j][r] = acc * r_diag[j];
     }
   for (int r = 0; r < n; ++r)
-    for (int j = 0; j < M; ++j) x_[r] += k[r][j] * nu[j];
+    for (int j = 0; j < M; ++j) x_[r] += k[j][r] * nu[j];
   x_[kPsi] = wrap_to_pi(x_[kPsi]);
   // Joseph form (I - K H) P (I - K H)' + K R K' (Bucy and Joseph 1968; Brown and Hwang 2012,
   // Introduction to Random Signals and Applied Kalman Filtering, sec. 4.2), element by element
   // over the upper triangle without forming A = (I - K H) P: with A H' = P H' - K (S - R),
   // P'_rc = A_rc - (A H')_r K_c' + K_r R K_c', A_rc = P_rc - K_r (P H')_c'. O(N^2 M).
-  double aht[N][M];
-  for (int r = 0; r < n; ++r)
-    for (int j = 0; j < M; ++j) {
-      double acc = pht[r][j];
-      for (int l = 0; l < M; ++l) acc -= k[r][l] * (s[l][j] - (l == j ? r_diag[j] : 0.0));
-      aht[r][j] = acc;
+  double aht[M][N];
+  for (int j = 0; j < M; ++j)
+    for (int r = 0; r < n; ++r) {
+      double acc = pht[j][r];
+      for (int l = 0; l < M; ++l) acc -= k[l][r] * sr[l][j];
+      aht[j][r] = acc;
     }
-  for (int r = 0; r < n; ++r)
+  double* p = p_.data();
+  for (int r = 0; r < n; ++r) {
+    double* row = p + r * N;
     for (int c = r; c < n; ++c) {
-      double v = p_[r * N + c];
+      double v = row[c];
       for (int j = 0; j < M; ++j)
-        v -= k[r][j] * pht[c][j] + aht[r][j] * k[c][j] - k[r][j] * r_diag[j] * k[c][j];
-      p_[r * N + c] = v;
-      p_[c * N + r] = v;  // the upper triangle mirrored: symmetric to the bit
+        v -= k[j][r] * pht[j][c] + aht[j][r] * k[j][c] - kr[j][r] * k[j][c];
+      row[c] = v;
     }
+  }
+  for (int r = 1; r < n; ++r)  // the upper triangle mirrored: symmetric to the bit
+    for (int c = 0; c < r; ++c) p[r * N + c] = p[c * N + r];
   return Fusion::fused;
 }
 
@@ -318,9 +355,13 @@ void NavigationEkf::restart_yaw_rate(double r) {
 }
 
 bool NavigationEkf::plausible() const {
+  // Finite is |a| <= the largest double (false for NaN): comparisons and no branch per state.
+  constexpr double kMax = std::numeric_limits<double>::max();
   bool ok = true;
-  for (int i = 0; i < N; ++i)
-    ok &= std::isfinite(x_[i]) && p_[i * N + i] > 0.0 && std::isfinite(p_[i * N + i]);
+  for (int i = 0; i < N; ++i) {
+    const double d = p_[i * N + i];
+    ok &= (std::abs(x_[i]) <= kMax) & (d > 0.0) & (d <= kMax);
+  }
   return ok;
 }
 
