@@ -139,7 +139,11 @@ double steady_turn_sway_near(const VesselParams& p, const ManeuveringTerms& t, d
 
 double steady_turn_sway_secant(const HeldTurnBalance& g, double a, double ga, double v_max,
                                SwayGuess& guess) {
-  const double tolerance = 1e-10 * v_max;
+  // A step under the Newton step's tolerance is taken as the root, as in
+  // steady_turn_sway_near(): on the secant's slope, measured this period over the last step, it
+  // leaves an error of that step times the slope's relative error (about the curvature of g
+  // over that step), far below the stale slope's the Newton step accepts.
+  const double tolerance = kSwayStepTolerance * v_max;
   double slope = guess.slope;
   // Secant steps, the first on the last slope (a small one when it is unknown).
   double b = slope < 0.0 ? a - ga / slope : a + (a >= 0.0 ? -1e-3 : 1e-3) * v_max;

@@ -67,6 +67,11 @@ SteadyTurn steady_turn(const VesselParams& p, const ManeuveringTerms& t, double 
 double steady_turn_sway(const VesselParams& p, const ManeuveringTerms& t, double u, double kappa,
                         double v_max, double side_force = 0.0, int iterations = 30);
 
+/// The step, as a fraction of v_max, under which steady_turn_sway_near() takes a Newton step on a
+/// known slope as the root without evaluating the balance again: a step s on a slope off by a
+/// relative error e leaves about s e (within 1e-4 rad of sideslip for a slope off by 2x).
+inline constexpr double kSwayStepTolerance = 1e-4;
+
 /// The last root and the balance's slope there, for steady_turn_sway_near().
 struct SwayGuess {
   double v = 0.0;      ///< m/s
@@ -76,8 +81,9 @@ struct SwayGuess {
 };
 
 /// The same root found from the last period's (`guess`, updated): a Newton step on the known
-/// slope, then secant steps, which converge in two evaluations while the turn changes slowly;
-/// steady_turn_sway() when they do not converge within [-v_max, v_max].
+/// slope, then secant steps, each on the slope just measured, until a step is under
+/// kSwayStepTolerance v_max (one evaluation while the turn changes slowly); steady_turn_sway()
+/// when they do not converge within [-v_max, v_max].
 double steady_turn_sway_near(const VesselParams& p, const ManeuveringTerms& t, double u,
                              double kappa, double v_max, double side_force, SwayGuess& guess);
 
@@ -120,9 +126,9 @@ inline double steady_turn_sway_near(const VesselParams& p, const ManeuveringTerm
     return steady_turn_sway_search(g, v_max, guess);
   const double a = guess.v, ga = g(a), slope = guess.slope;
   // A Newton step of s on the last slope leaves an error of about s times the slope's relative
-  // error: a step under 1e-4 v_max is taken without evaluating g again (the slope kept), the
-  // common case from period to period (within 1e-4 rad of sideslip for a slope off by 2x).
-  if (slope < 0.0 && std::abs(ga / slope) <= 1e-4 * v_max) {
+  // error: a step under kSwayStepTolerance v_max is taken without evaluating g again (the slope
+  // kept), the common case from period to period.
+  if (slope < 0.0 && std::abs(ga / slope) <= kSwayStepTolerance * v_max) {
     guess.v = a - ga / slope;
     return guess.v;
   }
