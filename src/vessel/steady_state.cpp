@@ -137,36 +137,6 @@ double steady_turn_sway_near(const VesselParams& p, const ManeuveringTerms& t, d
   return steady_turn_sway_near(p, t, u, kappa, v_max, side_force, guess, t.extra_damping());
 }
 
-double steady_turn_sway_secant(const HeldTurnBalance& g, double a, double ga, double v_max,
-                               SwayGuess& guess) {
-  // A step under the Newton step's tolerance is taken as the root, as in
-  // steady_turn_sway_near(): on the secant's slope, measured this period over the last step, it
-  // leaves an error of that step times the slope's relative error (about the curvature of g
-  // over that step), far below the stale slope's the Newton step accepts.
-  const double tolerance = kSwayStepTolerance * v_max;
-  double slope = guess.slope;
-  // Secant steps, the first on the last slope (a small one when it is unknown).
-  double b = slope < 0.0 ? a - ga / slope : a + (a >= 0.0 ? -1e-3 : 1e-3) * v_max;
-  for (int i = 0; i < 4 && std::abs(b) <= v_max; ++i) {
-    if (std::abs(b - a) <= tolerance) {
-      guess = {b, slope};
-      return b;
-    }
-    const double gb = g(b);
-    if (gb == ga) break;
-    slope = (gb - ga) / (b - a);
-    if (!(slope < 0.0)) break;  // not where g falls: leave it to the bracketing search
-    if (gb == 0.0) {
-      guess = {b, slope};
-      return b;
-    }
-    a = b;
-    ga = gb;
-    b = a - ga / slope;
-  }
-  return steady_turn_sway_search(g, v_max, guess);
-}
-
 double steady_turn_sway_search(const HeldTurnBalance& g, double v_max, SwayGuess& guess) {
   const double v = held_turn_root(g, v_max, 30);  // steady_turn_sway()'s default iterations
   // The slope at the root for the next period's Newton step, by a difference over 1e-6 v_max

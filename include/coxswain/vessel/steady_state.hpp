@@ -107,13 +107,42 @@ struct HeldTurnBalance {
   bool extra;                 ///< t.extra_damping()
 };
 
-/// steady_turn_sway_near() past its Newton step: the secant steps from the root guess a with
-/// g(a) = ga, then the search.
-double steady_turn_sway_secant(const HeldTurnBalance& g, double a, double ga, double v_max,
-                               SwayGuess& guess);
 /// steady_turn_sway_near() without a usable guess: steady_turn_sway()'s search, and the slope at
 /// the root for the next period.
 double steady_turn_sway_search(const HeldTurnBalance& g, double v_max, SwayGuess& guess);
+
+/// steady_turn_sway_near() past its Newton step: the secant steps from the root guess a with
+/// g(a) = ga, then the search. Inline: in a turn that changes, a third of the periods take one
+/// secant step, which then costs no call.
+inline double steady_turn_sway_secant(const HeldTurnBalance& g, double a, double ga, double v_max,
+                                      SwayGuess& guess) {
+  // A step under the Newton step's tolerance is taken as the root, as in
+  // steady_turn_sway_near(): on the secant's slope, measured this period over the last step, it
+  // leaves an error of that step times the slope's relative error (about the curvature of g
+  // over that step), far below the stale slope's the Newton step accepts.
+  const double tolerance = kSwayStepTolerance * v_max;
+  double slope = guess.slope;
+  // Secant steps, the first on the last slope (a small one when it is unknown).
+  double b = slope < 0.0 ? a - ga / slope : a + (a >= 0.0 ? -1e-3 : 1e-3) * v_max;
+  for (int i = 0; i < 4 && std::abs(b) <= v_max; ++i) {
+    if (std::abs(b - a) <= tolerance) {
+      guess = {b, slope};
+      return b;
+    }
+    const double gb = g(b);
+    if (gb == ga) break;
+    slope = (gb - ga) / (b - a);
+    if (!(slope < 0.0)) break;  // not where g falls: leave it to the bracketing search
+    if (gb == 0.0) {
+      guess = {b, slope};
+      return b;
+    }
+    a = b;
+    ga = gb;
+    b = a - ga / slope;
+  }
+  return steady_turn_sway_search(g, v_max, guess);
+}
 
 /// The same with `extra` = t.extra_damping() given (a controller tests it once, not each period).
 /// Inline: the Newton step on the last slope, the common case from period to period, costs no
