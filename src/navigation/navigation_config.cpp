@@ -35,10 +35,11 @@ bool navigation_enabled(const NavigationParams& p, const SensorConfig& sensors) 
 
 NavigationSettings resolve_navigation(const NavigationParams& p, const SensorConfig& sensors,
                                       const VesselParams& nominal, const ActuatorLimits& limits,
-                                      double h) {
+                                      double h, bool command_is_force) {
   NavigationSettings s;
   s.enabled = navigation_enabled(p, sensors);
-  s.model = p.model == "kinematic" ? NavigationModel::kinematic : NavigationModel::nominal;
+  const bool nominal_model = p.model == "nominal" || (p.model == "auto" && command_is_force);
+  s.model = nominal_model ? NavigationModel::nominal : NavigationModel::kinematic;
   s.control_period = h;
   s.nominal = nominal;
   s.gate_probability = p.gate_probability;

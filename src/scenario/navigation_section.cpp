@@ -65,8 +65,10 @@ void read_navigation(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
 void resolve_navigation_section(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
   const ControllerContext c = controller_context(s);
   try {
+    // Thrusters with a time constant produce a force that lags the command (docs/navigation.md).
+    const bool command_is_force = !(c.thrusters && c.thrusters->time_constant > 0.0);
     s.loop.navigation = resolve_navigation(s.navigation, s.loop.sensors, c.nominal, c.limits,
-                                           s.loop.control_period);
+                                           s.loop.control_period, command_is_force);
   } catch (const std::invalid_argument& e) {
     // The message starts with the key it is about ("horizon = ...", "gnss_sd must be ...").
     const std::string msg = e.what();

@@ -17,7 +17,8 @@ namespace coxswain {
 struct NavigationParams {
   std::string filter = "auto";  ///< auto (ekf with a sensors section, none without) | none | ekf
   /// What predicts u, v, r: nominal (the nominal model and the input, with unmodelled
-  /// accelerations) | kinematic (constant velocity driven by noise) | auto (nominal).
+  /// accelerations) | kinematic (constant velocity driven by noise) | auto (nominal where the
+  /// force is the command, kinematic for thrusters with dynamics of their own).
   std::string model = "auto";
   double horizon = kAuto;           ///< s behind now at which samples are fused; auto: the largest
                                     ///< latency of the sensor channels
@@ -61,7 +62,7 @@ void visit_params(V& v, NavigationParams& p) {
            "the estimator between sensors and controller (auto: ekf with sensors, none without)");
   v.choice("model", p.model, {"auto", "nominal", "kinematic"},
            "what predicts u, v, r: the nominal model and the input, or constant velocity (auto: "
-           "nominal)");
+           "nominal unless the thrusters have dynamics of their own)");
   v.number("horizon", p.horizon, Range::closed(0.0, kMaxSensorLatency).or_auto(), "s",
            "fusion horizon behind now (auto: the largest sensor latency)");
   v.number("gate_probability", p.gate_probability, Range::open(0.0, 1.0), "-",
@@ -170,13 +171,14 @@ inline constexpr double kNavigationBytesPerHorizonPeriod = 208;
 bool navigation_enabled(const NavigationParams& p, const SensorConfig& sensors);
 
 /// Resolves every `auto` of `p` (docs/navigation.md): noise from `sensors`, process noise from
-/// the nominal model and its limits, the horizon from the largest latency, the model nominal.
-/// Throws
+/// the nominal model and its limits, the horizon from the largest latency, the model from
+/// whether the force the actuators produce is the command (`command_is_force`: false for
+/// thrusters with dynamics of their own, whose force lags the command). Throws
 /// std::invalid_argument naming the key when a resolved value is out of its range (a horizon
 /// shorter than the largest latency, or one of more than kMaxNavigationHorizonPeriods).
 NavigationSettings resolve_navigation(const NavigationParams& p, const SensorConfig& sensors,
                                       const VesselParams& nominal, const ActuatorLimits& limits,
-                                      double control_period);
+                                      double control_period, bool command_is_force = true);
 
 /// "" or the first problem of resolved settings (a value out of range), naming its key.
 std::string navigation_settings_problem(const NavigationSettings& s);
