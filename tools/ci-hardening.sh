@@ -42,7 +42,11 @@ if [ "${SKIP_ASAN:-0}" != 1 ]; then
   step "ctest under ASan+UBSan"
   # Without report_browser: its work is in Python and Chromium, which the sanitizers do not see
   # (the Release suite runs it).
-  ctest --test-dir "$asan_dir" --output-on-failure -j"$jobs" --timeout 900 -E '^report_browser$'
+  # The reduced field battery's three tests run 3 x 160 closed loops with sensors in Release
+  # (tools/test); under the sanitizers the field code runs in its other tests (the cases, a
+  # rerun, two whole runs with and without the noise filter).
+  ctest --test-dir "$asan_dir" --output-on-failure -j"$jobs" --timeout 900 \
+        -E '^(report_browser|FieldRun\.(ReducedBatteryRuns|AftcSucceeds).*)$'
 fi
 
 if [ "${SKIP_TSAN:-0}" != 1 ]; then
