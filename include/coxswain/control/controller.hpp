@@ -20,7 +20,6 @@
 
 namespace coxswain {
 
-/// Everything a controller may know besides the measurements.
 /// The noise of the measurements a controller receives, as its sensors' datasheets state it:
 /// standard deviations per channel, 0 where a channel is exact (a simulation's truth). What the
 /// robust profile's noise rules read (docs/equations.md, "Noise filter").
@@ -33,6 +32,7 @@ struct MeasurementNoise {
   bool any() const { return position > 0.0 || heading > 0.0 || velocity > 0.0 || yaw_rate > 0.0; }
 };
 
+/// Everything a controller may know besides the measurements.
 struct ControllerContext {
   Path path = StraightLine{};  ///< The path to follow.
   Route route;                 ///< a waypoint path's acceptance radii and leg speeds (may be empty)
