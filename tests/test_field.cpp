@@ -780,19 +780,19 @@ TEST(FieldRun, AftcSucceedsOnTheReducedBatterysCasesWithPerfectSensorsInStillWat
   EXPECT_GE(expect_success(r, still), 10u);
 }
 
-TEST(FieldRun, AftcSucceedsInStillWaterWithNoisySensorsOnPaperUsvAndTheDiagonalCyberShip) {
+TEST(FieldRun, AftcSucceedsInStillWaterWithNoisySensorsOnPaperUsvTheDiagonalCyberShipAndOtter) {
   // With noisy sensors the noise filter (docs/equations.md, "Noise filter") keeps both inputs
   // below the activity bound: every feasible still-water case of the reduced battery succeeds
-  // on paper-usv (RTK and autonomous GNSS) and on the diagonal CyberShip II (motion capture).
-  // Not yet on the Otter (its yaw input thrashes through the kinematic filter's yaw rate) and on
-  // the full CyberShip II (0.1 m not held on every case): docs/field.md, "Results of the shipped
-  // build".
+  // on paper-usv and the Otter (RTK and autonomous GNSS, the Otter's estimate from the nominal
+  // model with the gyro carrying r: docs/navigation.md) and on the diagonal CyberShip II
+  // (motion capture). Not yet on the full CyberShip II (0.1 m not held on every case):
+  // docs/field.md, "Results of the shipped build".
   const FieldResult& r = reduced_aftc();
   ASSERT_TRUE(r.complete);
   const auto still_noisy = [&](const FieldCase& c) {
     const std::string vessel = r.spec.case_value(FieldAxis::vessel, c.at);
     return r.spec.case_value(FieldAxis::sensors, c.at) != "perfect" &&
-           (vessel == "paper-usv" || vessel == "cybership2-diagonal") &&
+           (vessel == "paper-usv" || vessel == "cybership2-diagonal" || vessel == "otter") &&
            r.spec.currents[c.at[std::size_t(FieldAxis::current)]].speed_fraction == 0.0;
   };
   EXPECT_GE(expect_success(r, still_noisy), 10u);

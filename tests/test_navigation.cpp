@@ -526,6 +526,35 @@ INSTANTIATE_TEST_SUITE_P(Presets, NavigationConsistency,
                                            std::pair{"rtk-gnss-compass", false},
                                            std::pair{"rtk-gnss-compass", true}));
 
+TEST(NavigationSettings, ThrustersWithDynamicsKeepTheNominalModelWithTheYawNoiseOfTheKinematic) {
+  // auto is the nominal model for every vessel; where the force lags the command (thrusters
+  // with dynamics of their own) only the white yaw acceleration differs: the kinematic model's
+  // 0.1 a_r instead of 0.002 a_r, so that the gyro carries r (docs/navigation.md, "Process
+  // noise").
+  const SensorConfig sensors = find_sensor_preset("gnss-compass")->config;
+  VesselParams v;
+  ActuatorLimits limits;
+  limits.tau_r_min = -150.0;
+  limits.tau_r_max = 120.0;
+  const NavigationSettings force =
+      resolve_navigation(NavigationParams{}, sensors, v, limits, kH, true);
+  const NavigationSettings lag =
+      resolve_navigation(NavigationParams{}, sensors, v, limits, kH, false);
+  EXPECT_EQ(force.model, NavigationModel::nominal);
+  EXPECT_EQ(lag.model, NavigationModel::nominal);
+  const double a_r = 150.0 / v.m33;
+  EXPECT_DOUBLE_EQ(force.yaw_accel_noise, 0.002 * a_r);
+  EXPECT_DOUBLE_EQ(lag.yaw_accel_noise, 0.1 * a_r);
+  EXPECT_EQ(lag.accel_noise, force.accel_noise);
+  EXPECT_EQ(lag.yaw_disturbance_walk, force.yaw_disturbance_walk);
+  NavigationParams kinematic;
+  kinematic.model = "kinematic";
+  const NavigationSettings k = resolve_navigation(kinematic, sensors, v, limits, kH, false);
+  EXPECT_EQ(k.model, NavigationModel::kinematic);
+  EXPECT_DOUBLE_EQ(k.yaw_accel_noise, 0.1 * a_r);
+  EXPECT_FALSE(k.disturbance);
+}
+
 TEST(NavigationClosedLoop, ClaimsNoMoreThanItKnowsOnTheScenariosItsDefaultsAreFor) {
   // In closed loop the truth is not the filter's model (a disturbance of sinusoids, the model
   // deviation, the Otter's 6-DOF hull in a current): the default process noise is sized to cover

@@ -38,7 +38,7 @@ NavigationSettings resolve_navigation(const NavigationParams& p, const SensorCon
                                       double h, bool command_is_force) {
   NavigationSettings s;
   s.enabled = navigation_enabled(p, sensors);
-  const bool nominal_model = p.model == "nominal" || (p.model == "auto" && command_is_force);
+  const bool nominal_model = p.model != "kinematic";  // auto: nominal
   s.model = nominal_model ? NavigationModel::nominal : NavigationModel::kinematic;
   s.control_period = h;
   s.nominal = nominal;
@@ -101,7 +101,11 @@ NavigationSettings resolve_navigation(const NavigationParams& p, const SensorCon
   const bool model = s.model == NavigationModel::nominal;
   const double white = model ? kNavigationNominalNoise : kNavigationKinematicNoise;
   s.accel_noise = or_auto(p.accel_noise, white * a_u);
-  s.yaw_accel_noise = or_auto(p.yaw_accel_noise, white * a_r);
+  // Thrusters with dynamics of their own: the force lags the command and goes with n |n|, so the
+  // model's yaw acceleration is no better than the gyro; its white noise is the kinematic
+  // model's, and the gyro carries r (docs/decisions/2026-12-25-otter-navigation-model.md).
+  const double yaw_white = model && !command_is_force ? kNavigationThrusterYawNoise : white;
+  s.yaw_accel_noise = or_auto(p.yaw_accel_noise, yaw_white * a_r);
   s.disturbance_walk = model ? or_auto(p.disturbance_walk, kNavigationWalk * a_u) : 0.0;
   s.yaw_disturbance_walk = model ? or_auto(p.yaw_disturbance_walk, kNavigationYawWalk * a_r) : 0.0;
   s.disturbance = s.disturbance_walk > 0.0 || s.yaw_disturbance_walk > 0.0;

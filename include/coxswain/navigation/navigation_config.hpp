@@ -17,8 +17,7 @@ namespace coxswain {
 struct NavigationParams {
   std::string filter = "auto";  ///< auto (ekf with a sensors section, none without) | none | ekf
   /// What predicts u, v, r: nominal (the nominal model and the input, with unmodelled
-  /// accelerations) | kinematic (constant velocity driven by noise) | auto (nominal where the
-  /// force is the command, kinematic for thrusters with dynamics of their own).
+  /// accelerations) | kinematic (constant velocity driven by noise) | auto (nominal).
   std::string model = "auto";
   double horizon = kAuto;           ///< s behind now at which samples are fused; auto: the largest
                                     ///< latency of the sensor channels
@@ -62,7 +61,7 @@ void visit_params(V& v, NavigationParams& p) {
            "the estimator between sensors and controller (auto: ekf with sensors, none without)");
   v.choice("model", p.model, {"auto", "nominal", "kinematic"},
            "what predicts u, v, r: the nominal model and the input, or constant velocity (auto: "
-           "nominal unless the thrusters have dynamics of their own)");
+           "nominal)");
   v.number("horizon", p.horizon, Range::closed(0.0, kMaxSensorLatency).or_auto(), "s",
            "fusion horizon behind now (auto: the largest sensor latency)");
   v.number("gate_probability", p.gate_probability, Range::open(0.0, 1.0), "-",
@@ -154,6 +153,9 @@ inline constexpr double kNavigationFloorYawRate = 1e-4;
 /// acceleration per sqrt(Hz) of each model, the random walk of the unmodelled accelerations per
 /// sqrt(s) (surge and sway; yaw) and their initial uncertainty.
 inline constexpr double kNavigationKinematicNoise = 0.1;
+/// The nominal model's white yaw acceleration for thrusters with dynamics of their own (the
+/// Otter's propellers), as a fraction of a: the kinematic model's, the gyro carrying r.
+inline constexpr double kNavigationThrusterYawNoise = kNavigationKinematicNoise;
 inline constexpr double kNavigationNominalNoise = 0.002;
 inline constexpr double kNavigationWalk = 0.01;
 inline constexpr double kNavigationYawWalk = 0.04;
@@ -171,9 +173,9 @@ inline constexpr double kNavigationBytesPerHorizonPeriod = 208;
 bool navigation_enabled(const NavigationParams& p, const SensorConfig& sensors);
 
 /// Resolves every `auto` of `p` (docs/navigation.md): noise from `sensors`, process noise from
-/// the nominal model and its limits, the horizon from the largest latency, the model from
-/// whether the force the actuators produce is the command (`command_is_force`: false for
-/// thrusters with dynamics of their own, whose force lags the command). Throws
+/// the nominal model and its limits, the horizon from the largest latency, the yaw process
+/// noise from whether the force the actuators produce is the command (`command_is_force`: false
+/// for thrusters with dynamics of their own, whose force lags the command). Throws
 /// std::invalid_argument naming the key when a resolved value is out of its range (a horizon
 /// shorter than the largest latency, or one of more than kMaxNavigationHorizonPeriods).
 NavigationSettings resolve_navigation(const NavigationParams& p, const SensorConfig& sensors,
