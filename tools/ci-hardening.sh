@@ -41,12 +41,13 @@ if [ "${SKIP_ASAN:-0}" != 1 ]; then
   cmake --build "$asan_dir" -j"$jobs"
   step "ctest under ASan+UBSan"
   # Without report_browser: its work is in Python and Chromium, which the sanitizers do not see
-  # (the Release suite runs it).
+  # (the Release suite runs it). Without docs_tables: it compares the CLI's text with the docs'
+  # (the Release suite's check); the commands it runs are the CLI's tests' under the sanitizers.
   # The reduced field battery's three tests run 3 x 160 closed loops with sensors in Release
   # (tools/test); under the sanitizers the field code runs in its other tests (the cases, a
   # rerun, two whole runs with and without the noise filter).
   ctest --test-dir "$asan_dir" --output-on-failure -j"$jobs" --timeout 900 \
-        -E '^(report_browser|FieldRun\.(ReducedBatteryRuns|AftcSucceeds).*)$'
+        -E '^(report_browser|docs_tables|FieldRun\.(ReducedBatteryRuns|AftcSucceeds).*)$'
 fi
 
 if [ "${SKIP_TSAN:-0}" != 1 ]; then

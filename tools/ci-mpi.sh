@@ -19,7 +19,7 @@ if ! dpkg -s libopenmpi-dev openmpi-bin >/dev/null 2>&1; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends libopenmpi-dev openmpi-bin
 fi
 
-cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DCOXSWAIN_WITH_MPI=ON \
+cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=ON -DCOXSWAIN_WITH_MPI=ON \
   -DCOXSWAIN_BUILD_TESTS=OFF -DCOXSWAIN_BUILD_BENCH=OFF >/dev/null
 cmake --build "$BUILD" -j"$(nproc)" --target coxswain_cli
 COX="$BUILD/coxswain"
