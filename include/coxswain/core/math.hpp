@@ -61,11 +61,14 @@ inline double norm2(double a, double b) {
   return std::hypot(a, b);
 }
 
-/// True when every argument is finite, without a branch per value: x * 0 is (+-)0 for a finite x
-/// and NaN for an infinite or NaN one, so the sum is 0 exactly when all are finite.
+/// True when every argument is finite, without a branch per value. A finite sum s (s - s == 0)
+/// needs every term finite: one addition a value. Only when the sum is not finite (an infinite
+/// or NaN term, or finite terms whose sum overflows) is each term tested: x * 0 is (+-)0 for a
+/// finite x and NaN for an infinite or NaN one.
 template <class... T>
 inline bool all_finite(T... x) {
-  return ((x * 0.0) + ...) == 0.0;
+  const double sum = (x + ...);
+  return sum - sum == 0.0 || ((x * 0.0) + ...) == 0.0;
 }
 
 inline double clamp(double x, double lo, double hi) {

@@ -71,12 +71,14 @@ class AftcUnits {
         rate_(c.virtual_rate_bound),
         cross_(c.scaled_cross_term),
         filter_(c.command_filter, ctx.control_period),
-        noise_(c.noise_filter, ctx.control_period) {}
+        noise_(c.noise_filter, ctx.control_period),
+        on_{course_.on(), side_force_.on(), lag_.on(),    guard_.on(), slowdown_.on(),
+            rate_.on(),   cross_.on(),      filter_.on(), noise_.on()} {}
 
   /// Any unit on: the law runs with these hooks; else as printed (NoUnits).
   bool any() const {
-    return course_.on() || side_force_.on() || lag_.on() || guard_.on() || network_.on() ||
-           slowdown_.on() || rate_.on() || cross_.on() || filter_.on() || noise_.on();
+    return on_.course || on_.side_force || on_.lag || on_.guard || network_.on() || on_.slowdown ||
+           on_.rate || on_.cross || on_.filter || on_.noise;
   }
 
   // The hooks of the law.
@@ -85,10 +87,10 @@ class AftcUnits {
   double heading_offset(const Measurement& m, const PathFrame& f, double theta,
                         const FcdoEstimate* e, AftcUnitsStep& out) const {
     out.side_force_estimate = out.side_force = 0.0;
-    if (!course_.on()) return out.beta_m = 0.0;
-    if (e && side_force_.on()) {
+    if (!on_.course) return out.beta_m = 0.0;
+    if (e && on_.side_force) {
       // The yaw moment acting: the last applied one, or with the actuator lag the one produced.
-      const double yaw = lag_.on() ? lag_.produced().tau_r : side_force_.yaw_moment();
+      const double yaw = on_.lag ? lag_.produced().tau_r : side_force_.yaw_moment();
       side_force_.side_force(m, *e, yaw, course_.filtered(), out.side_force_estimate,
                              out.side_force);
     }
@@ -96,12 +98,12 @@ class AftcUnits {
   }
   /// vartheta of eq. (38), scaled by the cross-track error y_e (m) with the scaled cross term.
   double cross_term(double vartheta, double y_e) const {
-    return cross_.on() ? cross_.scale(vartheta, y_e) : vartheta;
+    return on_.cross ? cross_.scale(vartheta, y_e) : vartheta;
   }
   /// r_d (rad/s) and r_d_dot (rad/s^2) of eqs. (38), (49) held within the virtual rate bound;
   /// `clamped` set when |r_d| was held.
   void bound_virtual_rate(double& r_d, double& r_d_dot, bool& clamped) const {
-    if (rate_.on()) rate_.bound(r_d, r_d_dot, clamped);
+    if (on_.rate) rate_.bound(r_d, r_d_dot, clamped);
   }
   /// The yaw network's loop gain g = c_r Theta_r_hat phi_r^2 of eq. (54) (1/s), bounded.
   double nn_gain_r(double g) const { return network_.gain_r(g); }
@@ -110,20 +112,20 @@ class AftcUnits {
   /// u_d (m/s) and u_d_dot (m/s^2) of eq. (55) reduced in a turn (TurnSlowdown), for the cosine
   /// and sine of psi_tilde and its rate e_rate = r - psi_dc_dot (rad/s).
   void shape_speed(double& u_d, double& u_d_dot, double cos_e, double sin_e, double e_rate) const {
-    if (slowdown_.on()) slowdown_.shape(u_d, u_d_dot, cos_e, sin_e, e_rate);
+    if (on_.slowdown) slowdown_.shape(u_d, u_d_dot, cos_e, sin_e, e_rate);
   }
   /// d_hat (N, N, N m) and psi_dc'' (rad/s^2) of eqs. (49), (54), (67) through the noise
   /// filter when on.
   void smooth_noise(BodyForce& d_hat, double& psi_dc_ddot) {
-    if (noise_.on()) noise_.smooth(d_hat, psi_dc_ddot);
+    if (on_.noise) noise_.smooth(d_hat, psi_dc_ddot);
   }
   /// The command of eqs. (54), (67) through the command filter when on.
   void smooth_command(Wrench& cmd) {
-    if (filter_.on()) filter_.smooth(cmd);
+    if (on_.filter) filter_.smooth(cmd);
   }
   /// The force eq. (28) integrates for the applied command: through the actuator lag when on.
   Wrench observed_force(const Wrench& applied) {
-    return lag_.on() ? lag_.observed(applied) : applied;
+    return on_.lag ? lag_.observed(applied) : applied;
   }
   /// False when eq. (51) or (64) is only to leak this period (`saturated`: its input at its
   /// limit).
@@ -134,12 +136,12 @@ class AftcUnits {
   }
   /// True when eq. (18) is to hold beta_hat this period of length h (s) (BetaWindupGuard).
   bool freeze_beta(double y_e, bool yaw_saturated, bool r_d_clamped, double h) {
-    return guard_.on() && guard_.freeze(y_e, yaw_saturated, r_d_clamped, h);
+    return on_.guard && guard_.freeze(y_e, yaw_saturated, r_d_clamped, h);
   }
   /// The units' own states stepped over the period h of the update `st`.
   void advance(const AftcStep& st, double h) {
-    if (course_.on()) course_.advance(st.units.course);
-    if (side_force_.on())
+    if (on_.course) course_.advance(st.units.course);
+    if (on_.side_force)
       side_force_.advance(st.units.side_force_estimate, st.command.tau_r + st.delta_tau.tau_r, h);
   }
   /// Every state at its start; the actuator lag at rest on `produced`.
@@ -154,29 +156,29 @@ class AftcUnits {
 
   /// The states of the units that are on (the others keep theirs: off, nothing moves them).
   void save(AftcUnitsState& s) const {
-    if (course_.on()) s.course_to_heading = course_.state();
-    if (side_force_.on()) side_force_.save(s.side_force);
-    if (lag_.on()) s.actuator_lag = lag_.state();
-    if (guard_.on()) s.beta_windup_guard = guard_.state();
-    if (filter_.on()) s.command_filter = filter_.state();
-    if (noise_.on()) s.noise_filter = noise_.state();
+    if (on_.course) s.course_to_heading = course_.state();
+    if (on_.side_force) side_force_.save(s.side_force);
+    if (on_.lag) s.actuator_lag = lag_.state();
+    if (on_.guard) s.beta_windup_guard = guard_.state();
+    if (on_.filter) s.command_filter = filter_.state();
+    if (on_.noise) s.noise_filter = noise_.state();
   }
   /// The states of the units that are on set from s (the inverse of save()).
   void restore(const AftcUnitsState& s) {
-    if (course_.on()) course_.set_state(s.course_to_heading);
-    if (side_force_.on()) side_force_.set_state(s.side_force);
-    if (lag_.on()) lag_.set_state(s.actuator_lag);
-    if (guard_.on()) guard_.set_state(s.beta_windup_guard);
-    if (filter_.on()) filter_.set_state(s.command_filter);
-    if (noise_.on()) noise_.set_state(s.noise_filter);
+    if (on_.course) course_.set_state(s.course_to_heading);
+    if (on_.side_force) side_force_.set_state(s.side_force);
+    if (on_.lag) lag_.set_state(s.actuator_lag);
+    if (on_.guard) guard_.set_state(s.beta_windup_guard);
+    if (on_.filter) filter_.set_state(s.command_filter);
+    if (on_.noise) noise_.set_state(s.noise_filter);
   }
   /// True when the states of the units that are on are finite. The course-to-heading
   /// correction's and the guard's off keep their reset values (0), so one sum covers them.
   bool finite() const {
     const CourseToHeading::State& c = course_.state();
     return all_finite(c.filtered, c.guess.v, guard_.state().settled_time) &&
-           (!lag_.on() || lag_.finite()) && (!side_force_.on() || side_force_.finite()) &&
-           (!filter_.on() || filter_.finite()) && (!noise_.on() || noise_.finite());
+           (!on_.lag || lag_.finite()) && (!on_.side_force || side_force_.finite()) &&
+           (!on_.filter || filter_.finite()) && (!on_.noise || noise_.finite());
   }
   /// Every state, whether on or not (reset, state()).
   void save_all(AftcUnitsState& s) const {
@@ -212,6 +214,11 @@ class AftcUnits {
   ScaledCrossTerm cross_;
   CommandFilter filter_;
   NoiseFilter noise_;
+  // Which units act, read once from their configurations (a flag each, not a test of a gain, in
+  // every hook).
+  struct On {
+    bool course, side_force, lag, guard, slowdown, rate, cross, filter, noise;
+  } on_;
 };
 
 }  // namespace coxswain
