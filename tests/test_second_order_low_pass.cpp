@@ -15,11 +15,11 @@ TEST(SecondOrderLowPass, StepResponseIsTheContinuousFiltersAtEverySample) {
   // Zero-order hold discretization is exact for a held input: after a unit step at t = 0,
   // y1(t) = 1 - (1 + t / tau) exp(-t / tau) and y1'(t) = t / tau^2 exp(-t / tau) at t = n h.
   const double tau = 4.0, h = 0.01;
-  SecondOrderLowPass f(tau);
-  f.advance(0.0, h);  // at rest on 0
+  SecondOrderLowPass f(tau, h);
+  f.advance(0.0);  // at rest on 0
   double worst_value = 0.0, worst_rate = 0.0;
   for (int n = 1; n <= 4000; ++n) {
-    f.advance(1.0, h);
+    f.advance(1.0);
     const double t = n * h, e = std::exp(-t / tau);
     worst_value = std::max(worst_value, std::abs(f.value() - (1.0 - (1.0 + t / tau) * e)));
     worst_rate = std::max(worst_rate, std::abs(f.rate() - t / (tau * tau) * e));
@@ -30,13 +30,13 @@ TEST(SecondOrderLowPass, StepResponseIsTheContinuousFiltersAtEverySample) {
 }
 
 TEST(SecondOrderLowPass, StartsAtRestOnItsFirstInputAndHoldsAConstant) {
-  SecondOrderLowPass f(2.0);
+  SecondOrderLowPass f(2.0, 0.01);
   EXPECT_FALSE(f.state().started);
-  f.advance(3.7, 0.01);
+  f.advance(3.7);
   EXPECT_TRUE(f.state().started);
   EXPECT_EQ(f.value(), 3.7);
   EXPECT_EQ(f.rate(), 0.0);
-  for (int n = 0; n < 1000; ++n) f.advance(3.7, 0.01);
+  for (int n = 0; n < 1000; ++n) f.advance(3.7);
   EXPECT_NEAR(f.value(), 3.7, 1e-13);
   EXPECT_NEAR(f.rate(), 0.0, 1e-13);
 }
@@ -48,7 +48,7 @@ TEST(SecondOrderLowPass, LeadTakesBackAFirstOrderLagBehindIt) {
   // Without the lead the lag is 2 tau + T (+ h).
   const double tau = 4.0, T = 40.0, h = 0.01;
   const double a = 1.0 - std::exp(-h / T);
-  SecondOrderLowPass led(tau), plain(tau);
+  SecondOrderLowPass led(tau, h), plain(tau, h);
   double w_led = 0.0, w_plain = 0.0, out_led = 0.0, out_plain = 0.0;
   double t = 0.0;
   for (int n = 0; n <= 100000; ++n) {  // 1000 s: 25 T, every transient gone
@@ -59,15 +59,17 @@ TEST(SecondOrderLowPass, LeadTakesBackAFirstOrderLagBehindIt) {
     out_plain = n == 0 ? u_plain : w_plain;
     w_led = n == 0 ? u_led : w_led + a * (u_led - w_led);
     w_plain = n == 0 ? u_plain : w_plain + a * (u_plain - w_plain);
-    led.advance(t, h);
-    plain.advance(t, h);
+    led.advance(t);
+    plain.advance(t);
   }
   EXPECT_NEAR(t - out_led, 2.0 * tau + h, 0.1 * h);
   EXPECT_NEAR(t - out_plain, 2.0 * tau + T + h, 0.1 * h);
 }
 
-TEST(SecondOrderLowPass, RefusesATimeConstantThatIsNotAFinitePositiveNumber) {
-  for (double tau : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(),
-                     std::numeric_limits<double>::infinity()})
-    EXPECT_THROW(SecondOrderLowPass{tau}, std::invalid_argument) << tau;
+TEST(SecondOrderLowPass, RefusesATimeConstantOrStepThatIsNotAFinitePositiveNumber) {
+  for (double x : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(),
+                   std::numeric_limits<double>::infinity()}) {
+    EXPECT_THROW((SecondOrderLowPass{x, 0.01}), std::invalid_argument) << x;
+    EXPECT_THROW((SecondOrderLowPass{2.0, x}), std::invalid_argument) << x;
+  }
 }

@@ -7,10 +7,12 @@
 namespace coxswain {
 
 FrequencyEstimator::FrequencyEstimator(double prefilter_time, double averaging_time,
-                                       double level_time)
-    : prefilter_(prefilter_time), level_(level_time), averaging_time_(averaging_time) {
-  if (!(averaging_time_ > 0.0) || !std::isfinite(averaging_time_))
+                                       double level_time, double h)
+    : prefilter_(prefilter_time, h), level_(level_time, h) {
+  if (!(averaging_time > 0.0) || !std::isfinite(averaging_time))
     throw std::invalid_argument("the frequency estimator needs a finite averaging time > 0");
+  a_ = 1.0 - std::exp(-h / averaging_time);
+  inv_tau2_ = 1.0 / (prefilter_time * prefilter_time);
 }
 
 void FrequencyEstimator::set_state(const FrequencyEstimatorState& s) {
@@ -24,13 +26,6 @@ void FrequencyEstimator::set_state(const FrequencyEstimatorState& s) {
 
 double FrequencyEstimator::frequency() const {
   return std::sqrt(frequency_squared());
-}
-
-void FrequencyEstimator::set_step(double h) {
-  h_ = h;
-  a_ = 1.0 - std::exp(-h / averaging_time_);
-  const double tau = prefilter_.time_constant();
-  inv_tau2_ = 1.0 / (tau * tau);
 }
 
 }  // namespace coxswain

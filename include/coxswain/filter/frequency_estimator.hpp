@@ -31,9 +31,10 @@ struct FrequencyEstimatorState {
 /// "Side-force shaping").
 class FrequencyEstimator {
  public:
-  /// Throws std::invalid_argument unless the times are finite numbers > 0 (s): the low pass's
-  /// time constant, that of each of the two cascaded averages, and the level's.
-  FrequencyEstimator(double prefilter_time, double averaging_time, double level_time);
+  /// Stepped by h (s), its factors computed once. Throws std::invalid_argument unless the times
+  /// are finite numbers > 0 (s): the low pass's time constant, that of each of the two cascaded
+  /// averages, the level's, and h.
+  FrequencyEstimator(double prefilter_time, double averaging_time, double level_time, double h);
 
   /// The estimate (rad/s): sqrt(max(0, E[-p p'']) / E[p^2]), 0 while E[p^2] is 0; and its
   /// square, without the root.
@@ -48,13 +49,12 @@ class FrequencyEstimator {
   double level_rate() const { return level_.rate(); }
   /// The first call puts the level on `input` and the low pass at rest; every later one steps
   /// the low pass, the averages and the level by h with `input` held over the step.
-  void advance(double input, double h) {
+  void advance(double input) {
     const SecondOrderLowPassState& p = prefilter_.state();
     const bool started = p.started;
-    if (!started) level_.advance(input, h);  // at rest on the first input
+    if (!started) level_.advance(input);  // at rest on the first input
     const double centred = input - level_.value();
     if (started) {
-      if (h != h_) set_step(h);
       // p'' of 1 / (tau s + 1)^2 at the states now: (its input, the centred one, - 2 y2 + y1) /
       // tau^2.
       const double p_ddot = (centred - 2.0 * p.y2 + p.y1) * inv_tau2_;
@@ -63,8 +63,8 @@ class FrequencyEstimator {
       power_[1] += a_ * (power_[0] - power_[1]);
       curvature_[1] += a_ * (curvature_[0] - curvature_[1]);
     }
-    prefilter_.advance(centred, h);
-    if (started) level_.advance(input, h);
+    prefilter_.advance(centred);
+    if (started) level_.advance(input);
   }
 
   /// All states, gathered (the low passes hold their own; only the averages live here).
@@ -82,10 +82,8 @@ class FrequencyEstimator {
 
  private:
   SecondOrderLowPass prefilter_, level_;
-  void set_step(double h);  // the factors for h (exp() once per run, not every period)
-  double averaging_time_;
-  double h_ = 0.0, a_ = 0.0;  // the step and 1 - exp(-h / averaging_time) (fixed in a run)
-  double inv_tau2_ = 0.0;     // 1 / tau^2 of the low pass
+  double a_;                                  // 1 - exp(-h / averaging_time)
+  double inv_tau2_;                           // 1 / tau^2 of the low pass
   double power_[2] = {}, curvature_[2] = {};  // FrequencyEstimatorState's averages
 };
 

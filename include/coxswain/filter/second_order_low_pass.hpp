@@ -20,8 +20,9 @@ struct SecondOrderLowPassState {
 /// for an input held over the step.
 class SecondOrderLowPass {
  public:
-  /// Throws std::invalid_argument unless time_constant is a finite number > 0 (s).
-  explicit SecondOrderLowPass(double time_constant);
+  /// The filter of time constant tau (s) stepped by h (s), its factors computed once. Throws
+  /// std::invalid_argument unless both are finite numbers > 0.
+  SecondOrderLowPass(double time_constant, double h);
 
   /// The output y1 (input unit).
   double value() const { return s_.y1; }
@@ -29,12 +30,11 @@ class SecondOrderLowPass {
   double rate() const { return (s_.y2 - s_.y1) / tau_; }
   /// The first call puts the filter at rest on `input`; every later one steps it by h with
   /// `input` held over the step.
-  void advance(double input, double h) {
+  void advance(double input) {
     if (!s_.started) {
       s_ = {input, input, true};
       return;
     }
-    if (h != h_) set_step(h);
     // exp(A h) = e [[1, h / tau], [0, 1]] for A = [[-1, 1], [0, -1]] / tau on (y1, y2); the held
     // input adds (1 - e - g) to y1 and (1 - e) to y2, so that a constant input is a fixed point.
     const double y1 = e_ * s_.y1 + g_ * s_.y2 + in1_ * input;
@@ -53,8 +53,7 @@ class SecondOrderLowPass {
 
  private:
   double tau_;
-  void set_step(double h);        // the factors below for h (exp() once per run, not every period)
-  double h_ = 0.0;                // the step the factors below are for (fixed in a run)
+  double h_;                      // the step the factors below are for (s)
   double e_ = 0.0, g_ = 0.0;      // exp(-h / tau) and h / tau exp(-h / tau)
   double in1_ = 0.0, in2_ = 0.0;  // 1 - e - g and 1 - e
   SecondOrderLowPassState s_;

@@ -198,7 +198,7 @@ void AftcLaw::update(const Measurement& m, Units& units, AftcStep& st) {
   // eqs. (18)-(19); law los: IALOS with beta_hat frozen at 0 (docs/guidance.md, "AFTC").
   const bool freeze = units.freeze_beta(g.y_e, sat_r, st.r_d_clamped, h);
   ialos_.advance(g, h, los_ || freeze);
-  units.advance(st, h);
+  units.advance(st);
 }
 
 template void AftcLaw::reset(const Measurement&, NoUnits&, AftcStep&);

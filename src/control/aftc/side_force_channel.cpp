@@ -60,8 +60,7 @@ SideForceChannel::SideForceChannel(const Config& c, const ControllerContext& ctx
       extra_(ctx.nominal_terms.extra_damping()),
       T_beta_(T_beta),
       filtered_(active && c.filter_time > 0.0),
-      h_(ctx.control_period),
-      filter_(c.filter_time > 0.0 ? c.filter_time : 1.0) {
+      filter_(c.filter_time > 0.0 ? c.filter_time : 1.0, ctx.control_period) {
   if (filtered_ && c_.frequency_time > 0.0) {
     // The shaping's zero at the speed the rules are for; the estimator's low pass at 3 z (the
     // heading loop's own motion, several times faster, kept out of the estimate; a sinusoid's
@@ -70,7 +69,8 @@ SideForceChannel::SideForceChannel(const Config& c, const ControllerContext& ctx
     const double zero = course_response(ctx.nominal, ctx.nominal_terms, ctx.u_d).zero;
     shaping_ = side_force_shaping(zero, tau, T_beta_);
     const double prefilter = zero > 0.0 ? 1.0 / (3.0 * zero) : tau;
-    frequency_.emplace(prefilter, c_.frequency_time, kLevelTimes * c_.frequency_time);
+    frequency_.emplace(prefilter, c_.frequency_time, kLevelTimes * c_.frequency_time,
+                       ctx.control_period);
     turn_zero_ = c_.turn_zero && zero > 0.0;
   }
 }

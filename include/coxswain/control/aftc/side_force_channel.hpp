@@ -92,9 +92,9 @@ class SideForceChannel {
   /// course-to-heading filter's sideslip, for the turn zero.
   void side_force(const Measurement& m, const FcdoEstimate& e, double yaw_moment,
                   double beta_m_filtered, double& estimate, double& taken) const;
-  /// Steps the frequency estimate (on y1 before its step) and the filter by h with this period's
-  /// estimate, and keeps the period's applied yaw moment.
-  void advance(double estimate, double applied_yaw_moment, double h);
+  /// Steps the frequency estimate (on y1 before its step) and the filter by the control period
+  /// with this period's estimate, and keeps the period's applied yaw moment.
+  void advance(double estimate, double applied_yaw_moment);
   /// The last period's applied yaw moment (N m).
   double yaw_moment() const { return yaw_moment_; }
 
@@ -125,9 +125,8 @@ class SideForceChannel {
   ManeuveringTerms terms_;
   bool extra_ = false;
   double T_beta_ = 0.0;
-  bool filtered_ = false;   // tau > 0 and active
-  bool turn_zero_ = false;  // with the shaping, on a course with a zero
-  double h_ = 0.0;
+  bool filtered_ = false;                        // tau > 0 and active
+  bool turn_zero_ = false;                       // with the shaping, on a course with a zero
   SecondOrderLowPass filter_;                    // a placeholder time constant when off
   std::optional<FrequencyEstimator> frequency_;  // with the shaping only
   SideForceShaping shaping_;                     // its constants
@@ -180,10 +179,10 @@ inline void SideForceChannel::side_force(const Measurement& m, const FcdoEstimat
           T_beta_ * m_rate;
 }
 
-inline void SideForceChannel::advance(double estimate, double applied_yaw_moment, double h) {
+inline void SideForceChannel::advance(double estimate, double applied_yaw_moment) {
   if (frequency_ && filter_.state().started)
-    frequency_->advance(filter_.value(), h);  // of y1 before its step
-  if (filtered_) filter_.advance(estimate, h);
+    frequency_->advance(filter_.value());  // of y1 before its step
+  if (filtered_) filter_.advance(estimate);
   yaw_moment_ = applied_yaw_moment;
 }
 

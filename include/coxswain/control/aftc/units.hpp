@@ -48,7 +48,7 @@ struct NoUnits {
   /// Eq. (18) runs in every period.
   bool freeze_beta(double, bool, bool, double) const { return false; }
   /// No state to advance.
-  void advance(const AftcStep&, double) const {}
+  void advance(const AftcStep&) const {}
   /// No state to reset.
   void reset(const Wrench&) const {}
 };
@@ -138,11 +138,11 @@ class AftcUnits {
   bool freeze_beta(double y_e, bool yaw_saturated, bool r_d_clamped, double h) {
     return on_.guard && guard_.freeze(y_e, yaw_saturated, r_d_clamped, h);
   }
-  /// The units' own states stepped over the period h of the update `st`.
-  void advance(const AftcStep& st, double h) {
+  /// The units' own states stepped over the period of the update `st`.
+  void advance(const AftcStep& st) {
     if (on_.course) course_.advance(st.units.course);
     if (on_.side_force)
-      side_force_.advance(st.units.side_force_estimate, st.command.tau_r + st.delta_tau.tau_r, h);
+      side_force_.advance(st.units.side_force_estimate, st.command.tau_r + st.delta_tau.tau_r);
   }
   /// Every state at its start; the actuator lag at rest on `produced`.
   void reset(const Wrench& produced) {
