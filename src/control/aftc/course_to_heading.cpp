@@ -106,7 +106,8 @@ CourseToHeading::CourseToHeading(const Config& c, const ControllerContext& ctx, 
   tan_beta_max_ = std::tan(beta_max_ > 0.0 ? beta_max_ : 1.0);
   if (std::holds_alternative<StraightLine>(path_) || std::holds_alternative<CirclePath>(path_))
     fixed_curvature_ = curvature_at(path_, 0.0);
-  if (c_.filter_time > 0.0) filter_a_ = 1.0 - std::exp(-ctx.control_period / c_.filter_time);
+  filtered_ = c_.filter_time > 0.0;
+  if (filtered_) filter_a_ = 1.0 - std::exp(-ctx.control_period / c_.filter_time);
 }
 
 }  // namespace coxswain

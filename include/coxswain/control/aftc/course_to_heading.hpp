@@ -109,7 +109,7 @@ class CourseToHeading {
   /// the first call starts it there), and the steady turn's root kept for the next period.
   void advance(const Output& out) {
     s_.guess = out.guess;
-    if (!(c_.filter_time > 0.0)) return;
+    if (!filtered_) return;
     if (!s_.started) {
       s_.filtered = out.raw;
       s_.started = true;
@@ -141,6 +141,7 @@ class CourseToHeading {
   double speed_floor_ = 0.0;  // |u| floor of beta_m: u_d / 2 (m/s)
   double beta_max_ = 0.0;
   double tan_beta_max_ = 0.0;  // model: tan(beta_max) (tan(1) when unbounded), once
+  bool filtered_ = false;      // T_beta > 0
   double filter_a_ = 0.0;      // 1 - exp(-h / T_beta)
   State s_;
 };
@@ -168,7 +169,7 @@ inline double CourseToHeading::offset(const Measurement& m, const PathFrame& f, 
   // Low-passed, the compensation removes the steady sideslip (a turn's, a current's) but not
   // the sway transient of the heading loop itself: on a hull whose sway answers the yaw rate
   // quickly (the Otter) the raw beta_m closes a fast loop psi -> v -> psi_d (docs/equations.md).
-  return c_.filter_time > 0.0 && s_.started ? s_.filtered : out.raw;
+  return filtered_ && s_.started ? s_.filtered : out.raw;
 }
 
 }  // namespace coxswain

@@ -6,6 +6,8 @@
 //   g is bounded by gain_max,   Theta_hat is projected onto [0, Theta_max],
 //   and while the input a law feeds saturates, eqs. (51) / (64) only leak (conditional
 //   adaptation).
+#include <limits>
+
 #include "coxswain/control/aftc/rules.hpp"
 #include "coxswain/control/single_parameter_nn.hpp"
 
@@ -60,7 +62,12 @@ class NetworkBounds {
   }
 
   /// The bounds of c.
-  explicit NetworkBounds(const Config& c) : c_(c) {}
+  explicit NetworkBounds(const Config& c)
+      : c_(c),
+        gain_max_r_(bound_of(c.gain_max_r)),
+        gain_max_u_(bound_of(c.gain_max_u)),
+        theta_max_r_(bound_of(c.theta_max_r)),
+        theta_max_u_(bound_of(c.theta_max_u)) {}
 
   /// True when any bound acts.
   bool on() const {
@@ -68,26 +75,29 @@ class NetworkBounds {
            c_.gain_max_u > 0.0 || c_.conditional;
   }
   /// The yaw loop gain g = c_r Theta_r_hat phi_r^2 of eq. (54) (1/s), bounded.
-  double gain_r(double g) const {
-    return c_.gain_max_r > 0.0 && g > c_.gain_max_r ? c_.gain_max_r : g;
-  }
+  double gain_r(double g) const { return g > gain_max_r_ ? gain_max_r_ : g; }
   /// The surge loop gain g = c_u Theta_u_hat phi_u^2 of eq. (67) (1/s), bounded.
-  double gain_u(double g) const {
-    return c_.gain_max_u > 0.0 && g > c_.gain_max_u ? c_.gain_max_u : g;
-  }
+  double gain_u(double g) const { return g > gain_max_u_ ? gain_max_u_ : g; }
   /// Whether eq. (51) / (64) grows this period (false: leakage only) for a saturated input.
   bool grows(bool saturated) const { return !(c_.conditional && saturated); }
   /// Theta_hat projected onto [0, Theta_max] after its step.
   void project(SingleParameterEstimator& theta_r, SingleParameterEstimator& theta_u) const {
-    if (c_.theta_max_r > 0.0) theta_r.bound(c_.theta_max_r);
-    if (c_.theta_max_u > 0.0) theta_u.bound(c_.theta_max_u);
+    theta_r.bound(theta_max_r_);
+    theta_u.bound(theta_max_u_);
   }
 
   /// The resolved bounds.
   const Config& config() const { return c_; }
 
  private:
+  // A bound of the configuration with its 0 (none) held as +infinity, which nothing exceeds:
+  // no period asks whether a bound is set, and every value is bounded as before (NaN included).
+  static double bound_of(double b) {
+    return b > 0.0 ? b : std::numeric_limits<double>::infinity();
+  }
+
   Config c_;
+  double gain_max_r_, gain_max_u_, theta_max_r_, theta_max_u_;
 };
 
 }  // namespace coxswain
