@@ -166,16 +166,13 @@ inline void SideForceChannel::side_force(const Measurement& m, const FcdoEstimat
   // beta: within 4 % at 0.35 rad; the low-passed one, as the last period's root would close a
   // loop from the side force through the zero back into it within a period): the nonlinear
   // damping moves the zero from 0.022 to 0.07 rad/s in the sine's turns at 0.15 m/s.
-  const SideForceShaping* sh = &shaping_;
-  SideForceShaping at_turn;
+  SideForceShaping sh = shaping_;
   if (turn_zero_) {
     const double v = std::abs(m.u * beta_m_filtered);
     const double d22 = nominal_.d22;
-    at_turn = shaping_;
-    at_turn.inv_zero *= d22 / (d22 + (2.0 * terms_.d22_v + 3.0 * terms_.d22_vv * v) * v);
-    sh = &at_turn;
+    sh.inv_zero *= d22 / (d22 + (2.0 * terms_.d22_v + 3.0 * terms_.d22_vv * v) * v);
   }
-  taken = shaped_side_force(y1 - m_level, y1_rate - m_rate, f.frequency_squared(), *sh) + m_level +
+  taken = shaped_side_force(y1 - m_level, y1_rate - m_rate, f.frequency_squared(), sh) + m_level +
           T_beta_ * m_rate;
 }
 

@@ -86,14 +86,15 @@ class AftcUnits {
   /// (nullptr: none yet, at reset).
   double heading_offset(const Measurement& m, const PathFrame& f, double theta,
                         const FcdoEstimate* e, AftcUnitsStep& out) const {
-    out.side_force_estimate = out.side_force = 0.0;
-    if (!on_.course) return out.beta_m = 0.0;
-    if (e && on_.side_force) {
+    if (on_.course && e && on_.side_force) {
       // The yaw moment acting: the last applied one, or with the actuator lag the one produced.
       const double yaw = on_.lag ? lag_.produced().tau_r : side_force_.yaw_moment();
       side_force_.side_force(m, *e, yaw, course_.filtered(), out.side_force_estimate,
                              out.side_force);
+    } else {
+      out.side_force_estimate = out.side_force = 0.0;
     }
+    if (!on_.course) return out.beta_m = 0.0;
     return out.beta_m = course_.offset(m, f, theta, out.side_force, out.course);
   }
   /// vartheta of eq. (38), scaled by the cross-track error y_e (m) with the scaled cross term.
