@@ -92,9 +92,7 @@ class NetworkBounds {
  private:
   // A bound of the configuration with its 0 (none) held as +infinity, which nothing exceeds:
   // no period asks whether a bound is set, and every value is bounded as before (NaN included).
-  static double bound_of(double b) {
-    return b > 0.0 ? b : std::numeric_limits<double>::infinity();
-  }
+  static double bound_of(double b) { return b > 0.0 ? b : std::numeric_limits<double>::infinity(); }
 
   Config c_;
   double gain_max_r_, gain_max_u_, theta_max_r_, theta_max_u_;
