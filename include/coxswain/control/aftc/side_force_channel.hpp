@@ -92,9 +92,9 @@ class SideForceChannel {
   /// course-to-heading filter's sideslip, for the turn zero.
   void side_force(const Measurement& m, const FcdoEstimate& e, double yaw_moment,
                   double beta_m_filtered, double& estimate, double& taken) const;
-  /// Steps the frequency estimate (on y1 before its step) and the filter by h with this period's
-  /// estimate, and keeps the period's applied yaw moment.
-  void advance(double estimate, double applied_yaw_moment, double h);
+  /// Steps the frequency estimate (on y1 before its step) and the filter by the control period
+  /// with this period's estimate, and keeps the period's applied yaw moment.
+  void advance(double estimate, double applied_yaw_moment);
   /// The last period's applied yaw moment (N m).
   double yaw_moment() const { return yaw_moment_; }
 
@@ -125,9 +125,8 @@ class SideForceChannel {
   ManeuveringTerms terms_;
   bool extra_ = false;
   double T_beta_ = 0.0;
-  bool filtered_ = false;   // tau > 0 and active
-  bool turn_zero_ = false;  // with the shaping, on a course with a zero
-  double h_ = 0.0;
+  bool filtered_ = false;                        // tau > 0 and active
+  bool turn_zero_ = false;                       // with the shaping, on a course with a zero
   SecondOrderLowPass filter_;                    // a placeholder time constant when off
   std::optional<FrequencyEstimator> frequency_;  // with the shaping only
   SideForceShaping shaping_;                     // its constants
@@ -167,23 +166,20 @@ inline void SideForceChannel::side_force(const Measurement& m, const FcdoEstimat
   // beta: within 4 % at 0.35 rad; the low-passed one, as the last period's root would close a
   // loop from the side force through the zero back into it within a period): the nonlinear
   // damping moves the zero from 0.022 to 0.07 rad/s in the sine's turns at 0.15 m/s.
-  const SideForceShaping* sh = &shaping_;
-  SideForceShaping at_turn;
+  SideForceShaping sh = shaping_;
   if (turn_zero_) {
     const double v = std::abs(m.u * beta_m_filtered);
     const double d22 = nominal_.d22;
-    at_turn = shaping_;
-    at_turn.inv_zero *= d22 / (d22 + (2.0 * terms_.d22_v + 3.0 * terms_.d22_vv * v) * v);
-    sh = &at_turn;
+    sh.inv_zero *= d22 / (d22 + (2.0 * terms_.d22_v + 3.0 * terms_.d22_vv * v) * v);
   }
-  taken = shaped_side_force(y1 - m_level, y1_rate - m_rate, f.frequency_squared(), *sh) + m_level +
+  taken = shaped_side_force(y1 - m_level, y1_rate - m_rate, f.frequency_squared(), sh) + m_level +
           T_beta_ * m_rate;
 }
 
-inline void SideForceChannel::advance(double estimate, double applied_yaw_moment, double h) {
+inline void SideForceChannel::advance(double estimate, double applied_yaw_moment) {
   if (frequency_ && filter_.state().started)
-    frequency_->advance(filter_.value(), h);  // of y1 before its step
-  if (filtered_) filter_.advance(estimate, h);
+    frequency_->advance(filter_.value());  // of y1 before its step
+  if (filtered_) filter_.advance(estimate);
   yaw_moment_ = applied_yaw_moment;
 }
 
