@@ -12,6 +12,18 @@ target_compile_definitions(coxswain_tests PRIVATE
   COXSWAIN_CLI_PATH="$<TARGET_FILE:coxswain_cli>")
 gtest_discover_tests(coxswain_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
+# The campaign tests alone (the multithreaded code: threads, MPI ranks, resume), for the
+# ThreadSanitizer step of tools/ci-hardening.sh, which would otherwise build every test; built on
+# request only, their tests are coxswain_tests' own.
+add_executable(coxswain_campaign_tests EXCLUDE_FROM_ALL test_campaign.cpp test_campaign_replay.cpp
+                                                        test_evaluate.cpp)
+set_target_properties(coxswain_campaign_tests PROPERTIES UNITY_BUILD OFF)
+target_link_libraries(coxswain_campaign_tests PRIVATE coxswain GTest::gtest GTest::gtest_main
+                      nlohmann_json::nlohmann_json coxswain_warnings)
+target_compile_definitions(coxswain_campaign_tests PRIVATE
+  COXSWAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  COXSWAIN_CLI_PATH="$<TARGET_FILE:coxswain_cli>")
+
 add_test(NAME install_consumer
          COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR}
                  -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer

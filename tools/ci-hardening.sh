@@ -55,9 +55,11 @@ if [ "${SKIP_TSAN:-0}" != 1 ]; then
   cmake -S . -B "$tsan_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_UNITY_BUILD=ON \
         -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
         -DCOXSWAIN_SANITIZE=thread -DCOXSWAIN_BUILD_BENCH=OFF >/dev/null
-  cmake --build "$tsan_dir" -j"$jobs" --target coxswain_tests coxswain_cli
+  # The campaign tests' own binary (tests/CMakeLists.txt): the same tests as coxswain_tests'
+  # Campaign* without building the other fifty test files.
+  cmake --build "$tsan_dir" -j"$jobs" --target coxswain_campaign_tests coxswain_cli
   TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1} \
-      "$tsan_dir/tests/coxswain_tests" --gtest_filter='Campaign*'
+      "$tsan_dir/tests/coxswain_campaign_tests" --gtest_filter='Campaign*'
 fi
 
 if [ "${SKIP_FUZZ:-0}" != 1 ]; then
