@@ -836,7 +836,7 @@ TEST(AftcClosedLoop, AblationsAndOptionsStayBounded) {
   }
 }
 
-TEST(AftcCommandFilter, FirstOrderStepFromTheHoldingForceOffByDefault) {
+TEST(AftcCommandFilter, FirstOrderStepFromTheHoldingForceOnlyWithNoisyMeasurements) {
   // tau_f(k) = hold + (1 - a^k) (cmd - hold), a = exp(-h / T_f), for a command held constant.
   const double h = 0.01, T = 0.2;
   CommandFilter f({T}, h);
@@ -852,13 +852,49 @@ TEST(AftcCommandFilter, FirstOrderStepFromTheHoldingForceOffByDefault) {
     EXPECT_EQ(c.tau_u, f.state().filtered.tau_u);
   }
   EXPECT_FALSE(CommandFilter({0.0}, h).on());
-  // Off in both profiles unless given.
+  // The rule: two control periods in the robust profile where the measurements are noisy, else
+  // off; off in the paper profile; a value given wins.
   const ControllerContext ctx = context();
+  ControllerContext noisy = context(0.02);
+  noisy.measurement_noise.heading = 0.0035;
   EXPECT_EQ(resolve_aftc_params(AftcParams{}, ctx).command_filter.time_constant, 0.0);
+  EXPECT_EQ(resolve_aftc_params(AftcParams{}, noisy).command_filter.time_constant, 0.04);
   EXPECT_EQ(resolve_aftc_params(AftcParams::paper(), ctx).command_filter.time_constant, 0.0);
+  EXPECT_EQ(resolve_aftc_params(AftcParams::paper(), noisy).command_filter.time_constant, 0.0);
   AftcParams given;
   given.command_filter.command_filter = 0.3;
   EXPECT_EQ(resolve_aftc_params(given, ctx).command_filter.time_constant, 0.3);
+  EXPECT_EQ(resolve_aftc_params(given, noisy).command_filter.time_constant, 0.3);
+  // At the Nyquist frequency the filter passes a / (2 - a) of a command alternating each period:
+  // a quarter at T_f = 2 h (a = 1 - exp(-1/2)).
+  CommandFilter jitter({CommandFilter::kNoisyPeriods * h}, h);
+  jitter.reset({0.0, 0.0});
+  Wrench c{};
+  for (int k = 0; k < 400; ++k) {
+    c = {0.0, k % 2 == 0 ? 1.0 : -1.0};
+    jitter.smooth(c);
+  }
+  const double an = 1.0 - std::exp(-0.5);
+  EXPECT_NEAR(std::abs(c.tau_r), an / (2.0 - an), 1e-12);
+  EXPECT_NEAR(an / (2.0 - an), 0.245, 5e-4);
+}
+
+TEST(AftcCourseToHeading, TheMeasuredSideslipIsFilteredTwiceAsLongWithNoisyMeasurements) {
+  // The measured sideslip's low pass: 0.1 Delta / u_d with exact measurements, 0.2 Delta / u_d
+  // with noisy ones (the corner of the model's compensation); the paper profile: off.
+  AftcParams p;  // robust
+  p.course_to_heading.sideslip_compensation = SideslipCompensation::on;
+  ControllerContext exact = context(), noisy = context();
+  noisy.measurement_noise.velocity = 0.05;
+  const AftcConfig e = resolve_aftc_params(p, exact), n = resolve_aftc_params(p, noisy);
+  ASSERT_EQ(e.course_to_heading.mode, CourseToHeading::Mode::measured);
+  ASSERT_EQ(n.course_to_heading.mode, CourseToHeading::Mode::measured);
+  ASSERT_EQ(e.law.Delta, n.law.Delta);
+  EXPECT_NEAR(e.course_to_heading.filter_time, 0.1 * e.law.Delta / exact.u_d, 1e-12);
+  EXPECT_NEAR(n.course_to_heading.filter_time, 0.2 * n.law.Delta / noisy.u_d, 1e-12);
+  p.course_to_heading.sideslip_filter_time = 0.7;
+  EXPECT_EQ(resolve_aftc_params(p, noisy).course_to_heading.filter_time, 0.7);
+  EXPECT_EQ(resolve_aftc_params(AftcParams::paper(), noisy).course_to_heading.filter_time, 0.0);
 }
 
 TEST(AftcCommandFilter, TheControllerReturnsTheFilteredCommand) {

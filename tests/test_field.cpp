@@ -819,6 +819,33 @@ TEST(FieldRun, WithoutTheNoiseFilterTheInputsSweepTheirRangeUnderNoise) {
   }
 }
 
+TEST(FieldRun, TheNoisyMeasurementRulesOfTheSideslipAndCommandFiltersEachDecideACase) {
+  // Two cases of the shipped battery that succeed with the robust profile's rules for noisy
+  // measurements and fail without one of them: paper-usv with RTK in a constant current at 1.5
+  // times its speed (case 412) oscillates in its tail with the measured sideslip filtered over
+  // 0.1 Delta / u_d (0.64 s: Delta = 4 u_d m33 / d33 there) instead of 0.2 Delta / u_d; the
+  // diagonal CyberShip II with motion capture at twice its speed (case 1076) exceeds the yaw
+  // activity bound without the command filter of two control periods.
+  const FieldSpec& s = shipped();
+  for (const std::uint64_t i : {412u, 1076u}) {
+    SCOPED_TRACE("case " + std::to_string(i));
+    const FieldCase c = field_case(s, i);
+    ASSERT_NE(s.case_value(FieldAxis::sensors, c.at), "perfect");
+    Scenario sc = field_case_scenario(s, c);
+    const Metrics on = run_scenario(sc, "aftc").result.metrics;
+    EXPECT_LT(on.rms_ye_tail, 0.1);
+    EXPECT_LT(on.activity_tau_u, 0.1);
+    EXPECT_LT(on.activity_tau_r, 0.1);
+    if (i == 412u) {
+      sc.controller.aftc.course_to_heading.sideslip_filter_time = 0.64;
+      EXPECT_GT(run_scenario(sc, "aftc").result.metrics.rms_ye_tail, 0.2);
+    } else {
+      sc.controller.aftc.command_filter.command_filter = 0.0;
+      EXPECT_GT(run_scenario(sc, "aftc").result.metrics.activity_tau_r, 0.11);
+    }
+  }
+}
+
 TEST(FieldRun, DISABLED_AftcWithTheScenarioDefaultsSucceedsOnTheWholeReducedBattery) {
   const FieldResult& r = reduced_aftc();
   ASSERT_TRUE(r.complete);

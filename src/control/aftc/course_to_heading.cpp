@@ -67,10 +67,17 @@ CourseToHeading::Config CourseToHeading::resolve(const CourseToHeadingParams& p,
     // 0.2 Delta / u_d, 0.6 / z with the rule's Delta: the compensation, which the side force
     // enters, then changes no faster than the zero allows; no slower, since a first-order low
     // pass behind a preview flattens the turn's sideslip by T_beta^2 / 2 beta'' beyond the
-    // delay the preview takes back (docs/equations.md, "Wrong-way course", (4)).
-    c.filter_time = log.derive("sideslip_filter_time", p.sideslip_filter_time,
-                               (model ? 0.2 : 0.1) * Delta / u_d,
-                               model ? "0.2 Delta / u_d (model)" : "0.1 Delta / u_d");
+    // delay the preview takes back (docs/equations.md, "Wrong-way course", (4)). With noisy
+    // measurements the measured sideslip atan(v / u) of the estimate carries the velocity's
+    // noise into psi_d, which TD3 differentiates twice: 0.2 Delta / u_d as well, the corner
+    // halved (docs/decisions/2026-12-25-noisy-sideslip-and-command.md).
+    const bool noisy = rc.ctx.measurement_noise.any();
+    const bool slow = model || noisy;
+    c.filter_time =
+        log.derive("sideslip_filter_time", p.sideslip_filter_time, (slow ? 0.2 : 0.1) * Delta / u_d,
+                   model   ? "0.2 Delta / u_d (model)"
+                   : noisy ? "0.2 Delta / u_d (noisy sensors)"
+                           : "0.1 Delta / u_d");
     // Read ahead by the filter's time constant, which takes back the low pass's delay, plus
     // 0.15 Delta / u_d (0.45 / z), the zero's lead (docs/equations.md, "Wrong-way course", (5)).
     c.preview_time =

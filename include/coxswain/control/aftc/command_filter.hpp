@@ -7,7 +7,11 @@
 //   tau_f(k) = tau_f(k-1) + (1 - exp(-h / T_f)) (tau(k) - tau_f(k-1)),
 // before eq. (6): the filtered command is what the controller returns, what eq. (6) saturates
 // and what eq. (28) integrates, so the observer sees the force that acts. Started at the force
-// that holds the measured velocity.
+// that holds the measured velocity. With noisy measurements the robust profile's rule sets
+// T_f = 2 h: the navigation filter corrects its estimate at every measurement, so at a
+// measurement rate near the control rate the estimate (and with it the command) jumps from
+// period to period; T_f = 2 h quarters that jitter at the Nyquist frequency, gain
+// a / (2 - a) with a = 1 - exp(-1 / 2), for a lag of 2 h.
 #include <cmath>
 
 #include "coxswain/control/aftc/rules.hpp"
@@ -26,7 +30,8 @@ template <class V>
 void visit_params(V& v, CommandFilterParams& p) {
   v.number("command_filter", p.command_filter, Range::nonnegative().or_auto(), "s",
            "robust: the command of eqs. (54), (67) through a first-order low pass of this time "
-           "constant before eq. (6), against measurement noise; 0 = off");
+           "constant before eq. (6), against measurement noise (auto: 2 h with noisy sensors, "
+           "else 0); 0 = off");
 }
 
 /// The command of eqs. (54), (67) through a first-order low pass (exact for a command held over
@@ -46,7 +51,12 @@ class CommandFilter {
     }
   };
 
-  /// Both profiles: the value given, else 0 (off).
+  /// T_f of the robust profile's rule with noisy measurements, in control periods.
+  static constexpr double kNoisyPeriods = 2.0;
+
+  /// The robust profile: kNoisyPeriods control periods where the context's measurements are
+  /// noisy (ControllerContext::measurement_noise), else 0 (off); the paper profile: 0. A value
+  /// given wins.
   static Config resolve(const CommandFilterParams& p, RuleContext& rc);
   /// The resolved value as a parameter (nothing auto).
   static CommandFilterParams params_of(const Config& c) { return {c.time_constant}; }

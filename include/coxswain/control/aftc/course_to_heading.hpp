@@ -51,7 +51,8 @@ void visit_params(V& v, CourseToHeadingParams& p) {
   p.sideslip_compensation = parse_sideslip_compensation(mode);
   v.number("sideslip_filter_time", p.sideslip_filter_time, Range::nonnegative().or_auto(), "s",
            "robust, with sideslip_compensation: time constant of the low pass the compensated "
-           "sideslip goes through; auto = 0.1 Delta / u_d (0.2 with model); 0 = unfiltered");
+           "sideslip goes through; auto = 0.1 Delta / u_d (0.2 with model or noisy sensors); 0 = "
+           "unfiltered");
   v.number("sideslip_preview_time", p.sideslip_preview_time, Range::nonnegative().or_auto(), "s",
            "robust, with sideslip_compensation model: the path's curvature read U times this "
            "ahead; auto = sideslip_filter_time + 0.15 Delta / u_d with model, else 0");
@@ -88,8 +89,8 @@ class CourseToHeading {
   };
 
   /// Robust: model where the course has a right-half-plane zero (course_response()), else
-  /// measured; T_beta = 0.1 Delta / u_d (0.2 with model); T_p = T_beta + 0.15 Delta / u_d with
-  /// model, else 0. Paper: off, 0, 0.
+  /// measured; T_beta = 0.1 Delta / u_d (0.2 with model or noisy sensors); T_p = T_beta + 0.15
+  /// Delta / u_d with model, else 0. Paper: off, 0, 0.
   static Config resolve(const CourseToHeadingParams& p, double Delta, RuleContext& rc);
   /// The resolved values as parameters (nothing auto).
   static CourseToHeadingParams params_of(const Config& c);
