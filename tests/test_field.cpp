@@ -780,22 +780,24 @@ TEST(FieldRun, AftcSucceedsOnTheReducedBatterysCasesWithPerfectSensorsInStillWat
   EXPECT_GE(expect_success(r, still), 10u);
 }
 
-TEST(FieldRun, AftcSucceedsInStillWaterWithNoisySensorsOnPaperUsvTheDiagonalCyberShipAndOtter) {
-  // With noisy sensors the noise filter (docs/equations.md, "Noise filter") keeps both inputs
-  // below the activity bound: every feasible still-water case of the reduced battery succeeds
-  // on paper-usv and the Otter (RTK and autonomous GNSS, the Otter's estimate from the nominal
-  // model with the gyro carrying r: docs/navigation.md) and on the diagonal CyberShip II
-  // (motion capture). Not yet on the full CyberShip II (0.1 m not held on every case):
-  // docs/field.md, "Results of the shipped build".
+TEST(FieldRun, AftcSucceedsOnPaperUsvAndTheDiagonalCyberShipEverywhereAndOnTheOtterInStillWater) {
+  // With noisy sensors the robust profile's noise rules (docs/equations.md, "Noise filter",
+  // "Sideslip filter", "Command filter") hold the tail bound and both activity bounds: every
+  // feasible case of the reduced battery succeeds on paper-usv (perfect, RTK, GNSS) and on the
+  // diagonal CyberShip II (perfect, motion capture with and without dropouts) in every current,
+  // and on the Otter in still water with RTK and GNSS (its estimate from the nominal model with
+  // the gyro carrying r: docs/navigation.md). Not on every Otter case in a current (two RTK
+  // cases in the Gauss-Markov one) nor on the full CyberShip II with motion capture or in a
+  // current: docs/field.md, "Results of the shipped build".
   const FieldResult& r = reduced_aftc();
   ASSERT_TRUE(r.complete);
-  const auto still_noisy = [&](const FieldCase& c) {
+  const auto kept = [&](const FieldCase& c) {
     const std::string vessel = r.spec.case_value(FieldAxis::vessel, c.at);
-    return r.spec.case_value(FieldAxis::sensors, c.at) != "perfect" &&
-           (vessel == "paper-usv" || vessel == "cybership2-diagonal" || vessel == "otter") &&
+    if (vessel == "paper-usv" || vessel == "cybership2-diagonal") return true;
+    return vessel == "otter" && r.spec.case_value(FieldAxis::sensors, c.at) != "perfect" &&
            r.spec.currents[c.at[std::size_t(FieldAxis::current)]].speed_fraction == 0.0;
   };
-  EXPECT_GE(expect_success(r, still_noisy), 10u);
+  EXPECT_GE(expect_success(r, kept), 70u);
 }
 
 TEST(FieldRun, WithoutTheNoiseFilterTheInputsSweepTheirRangeUnderNoise) {
