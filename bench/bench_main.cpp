@@ -1,6 +1,7 @@
 // coxswain_bench: speed targets live here, never in unit tests (docs/performance.md).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -38,6 +39,57 @@ void BM_PlantRk4StepCyberShip2(benchmark::State& st) {
               {1.0, 0.1});
 }
 BENCHMARK(BM_PlantRk4StepCyberShip2);
+
+/// A plant period of the WAM-V (one RK4 step of the general 3-DOF model, the disturbance
+/// evaluated exactly), without weather and with the `fresh` weather: the wind's load and the
+/// waves' drift evaluated at the period's start and held, the wind's gusts and the sea's phasors
+/// advanced every refresh (what ClosedLoop does per period on the plant's side; the first-order
+/// motion the sensors see is not part of the plant). The target: weather within 1.5 times calm.
+void plant_period_weather(benchmark::State& st, const Scenario& s) {
+  VesselState x{0, 10, 0.3, 1.5, 0.05, 0.02};
+  const Wrench tau{240.0, 20.0};
+  const double h = s.loop.control_period;
+  WeatherAtVessel w;
+  const bool on = s.truth.wind.active() || s.truth.waves.active();
+  if (on) w = WeatherAtVessel(s.truth.wind, s.truth.wind_load, s.truth.waves, s.truth.hull, h, x);
+  long k = 0;
+  double t = 0.0;
+  for (auto _ : st) {
+    BodyForce env{};
+    if (on) {
+      w.update(k, x);
+      const BodyForce& a = w.wind_load();
+      const BodyForce& b = w.drift();
+      env = {a.u + b.u, a.v + b.v, a.r + b.r};
+    }
+    int step = 0;
+    auto source = [&](int kind) {
+      double tt = t;
+      if (kind == 1) tt = t + (step + 0.5) * h;
+      if (kind == 2) tt = t + (++step) * h;
+      BodyForce d = s.truth.disturbance(tt);
+      if (on) {
+        d.u += env.u;
+        d.v += env.v;
+        d.r += env.r;
+      }
+      return d;
+    };
+    x = integrate_plant_with(s.truth, IntegratorMethod::rk4, 1, x, tau, h, source);
+    t += h;
+    ++k;
+    benchmark::DoNotOptimize(x);
+  }
+}
+void BM_PlantPeriodWamv(benchmark::State& st) {
+  plant_period_weather(st, default_scenario({"vessel.preset=wam-v"}));
+}
+BENCHMARK(BM_PlantPeriodWamv);
+void BM_PlantPeriodWamvWeather(benchmark::State& st) {
+  plant_period_weather(st, default_scenario({"vessel.preset=wam-v", "environment.weather=fresh",
+                                             "environment.wind.direction_deg=30"}));
+}
+BENCHMARK(BM_PlantPeriodWamvWeather);
 
 /// One RK4 step of the 6-DOF Otter (propeller dynamics included), turning.
 void BM_OtterRk4Step(benchmark::State& st) {
@@ -116,6 +168,24 @@ void BM_ClosedLoopPeriodLosPidOtter(benchmark::State& st) {
                      "los-pid");
 }
 BENCHMARK(BM_ClosedLoopPeriodLosPidOtter);
+
+/// LOS-PID on the WAM-V, calm and in the `fresh` weather (wind, gusts, waves: the drift in the
+/// plant, the first-order motion in what the controller sees).
+void BM_ClosedLoopPeriodLosPidWamv(benchmark::State& st) {
+  closed_loop_period(st,
+                     default_scenario({"vessel.preset=wam-v", "controller.u_d=1.5",
+                                       "initial_state.y=10", "initial_state.u=1.5"}),
+                     "los-pid");
+}
+BENCHMARK(BM_ClosedLoopPeriodLosPidWamv);
+void BM_ClosedLoopPeriodLosPidWamvWeather(benchmark::State& st) {
+  closed_loop_period(
+      st,
+      default_scenario({"vessel.preset=wam-v", "controller.u_d=1.5", "initial_state.y=10",
+                        "initial_state.u=1.5", "environment.weather=fresh"}),
+      "los-pid");
+}
+BENCHMARK(BM_ClosedLoopPeriodLosPidWamvWeather);
 
 /// The measurement model alone: one period of the gnss-compass set (four channels).
 void BM_SensorMeasure(benchmark::State& st) {

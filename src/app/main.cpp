@@ -146,6 +146,7 @@ std::vector<std::string> keys_tables() {
   t.emplace_back("vessel");
   t.emplace_back("otter");
   t.emplace_back("navigation");
+  for (const char* w : {"wind", "waves", "vessel-wind", "hull"}) t.emplace_back(w);
   return t;
 }
 
@@ -348,7 +349,8 @@ int main(int argc, char** argv) {
   keys->add_option("controller", keys_type,
                    "aftc, annc or los-pid, guidance (the keys of controller.<type>.guidance), "
                    "speed (controller.speed), vessel (the general model's terms), otter "
-                   "(vessel.otter) or navigation (the navigation filter)")
+                   "(vessel.otter), navigation (the navigation filter), wind (environment.wind), "
+                   "waves (environment.waves), vessel-wind (vessel.wind) or hull (vessel.hull)")
       ->check(CLI::IsMember(keys_tables()));
   std::string keys_resolved;
   auto* keys_resolved_opt = keys->add_option(

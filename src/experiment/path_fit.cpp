@@ -34,6 +34,7 @@ SteadyDemand plant_steady_demand(const Scenario& s, double u, double kappa,
 std::vector<std::string> plant_steady_shortfalls(const Scenario& s, const SteadyDemand& d,
                                                  const FeasibilityThresholds& th) {
   if (s.truth.otter) return steady_shortfalls(d, otter_thrusters(*s.truth.otter), th);
+  if (s.truth.twin) return steady_shortfalls(d, *s.truth.twin, th);
   return steady_shortfalls(d, s.truth.limits, th);
 }
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "coxswain/core/math.hpp"
 #include "coxswain/core/text.hpp"
 #include "coxswain/experiment/output.hpp"
 #include "coxswain/experiment/path_fit.hpp"
@@ -469,6 +470,25 @@ std::string summary_json(const Scenario& s, const RunArtifacts& run) {
     }
   }
   j["disturbance_preset"] = s.disturbance_preset;
+  if (!s.weather_preset.empty() || s.truth.wind.active() || s.truth.waves.active()) {
+    // The weather of the run (docs/model.md, "Wind", "Waves", "Weather"); absent without any.
+    ordered_json env;
+    env["weather_preset"] = s.weather_preset;
+    const WindSpec& w = s.truth.wind;
+    if (w.active())
+      env["wind"] = {{"speed", w.speed},
+                     {"direction_deg", w.direction * 180.0 / kPi},
+                     {"gusts_std", w.gusts.std},
+                     {"gusts_time_constant", w.gusts.time_constant}};
+    const WaveSpec& v = s.truth.waves;
+    if (v.active())
+      env["waves"] = {{"hs", v.hs},
+                      {"tp", v.tp},
+                      {"direction_deg", v.direction * 180.0 / kPi},
+                      {"spectrum", v.spectrum},
+                      {"spreading", v.spreading}};
+    j["environment"] = env;
+  }
   j["fault_periods"] = r.fault_periods;
   j["faults"] = {
       {"periods", r.fault_periods},

@@ -1,6 +1,7 @@
 #include "coxswain/scenario/parameter_docs.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 #include <stdexcept>
 
@@ -36,6 +37,27 @@ class TableWriter {
     for (const char* a : allowed) list += (list.empty() ? "" : " / ") + std::string(a);
     row(key, v, "-", list, doc);
   }
+  void degrees(const char* key, double& rad, Range range, const char* doc) {
+    std::ostringstream d;
+    d.precision(12);
+    d << rad * 180.0 / 3.14159265358979323846;
+    row(key, d.str(), "deg", range.describe(), doc);
+  }
+  void unsigned64(const char* key, std::uint64_t& v, const char* doc) {
+    row(key, std::to_string(v), "-", "an integer in [0, 2^64 - 1]", doc);
+  }
+  void text(const char* key, std::string& v, const char* doc) {
+    row(key, v.empty() ? "\"\"" : v, "-", "text", doc);
+  }
+  /// Rows of a nested section, their keys prefixed with `prefix.`.
+  template <class Params>
+  void section(const std::string& prefix, Params p) {
+    TableWriter inner;
+    visit_params(inner, p);
+    std::istringstream in(inner.str());
+    for (std::string line; std::getline(in, line);)
+      out_ << "| `" << prefix << "." << line.substr(3) << "\n";
+  }
   std::string str() const { return out_.str(); }
 
  private:
@@ -54,6 +76,15 @@ std::string table_of(Params p) {
   return "| key | default | unit | range | meaning |\n|---|---|---|---|---|\n" + w.str();
 }
 
+/// environment.wind: the mean wind and, under gusts, its gusts.
+std::string wind_table() {
+  TableWriter w;
+  WindSpec spec;
+  visit_params(w, spec);
+  w.section("gusts", WindGusts{});
+  return "| key | default | unit | range | meaning |\n|---|---|---|---|---|\n" + w.str();
+}
+
 }  // namespace
 
 std::string parameter_table_markdown(const std::string& type) {
@@ -65,9 +96,13 @@ std::string parameter_table_markdown(const std::string& type) {
   if (type == "vessel") return table_of(ManeuveringTerms{});
   if (type == "otter") return table_of(OtterParams{});
   if (type == "navigation") return table_of(NavigationParams{});
-  throw std::invalid_argument(
-      "no parameter table '" + type +
-      "' (aftc, annc, los-pid, guidance, speed, vessel, otter, navigation)");
+  if (type == "wind") return wind_table();
+  if (type == "waves") return table_of(WaveSpec{});
+  if (type == "vessel-wind") return table_of(WindCoefficients{});
+  if (type == "hull") return table_of(WaveHull{});
+  throw std::invalid_argument("no parameter table '" + type +
+                              "' (aftc, annc, los-pid, guidance, speed, vessel, otter, navigation, "
+                              "wind, waves, vessel-wind, hull)");
 }
 
 std::string resolved_table_markdown(const Scenario& s) {

@@ -140,6 +140,36 @@ void apply_vessel_preset(Scenario& s, const VesselPreset& p) {
   s.vessel.nominal_speed = p.nominal_speed;
   s.truth.otter.reset();
   if (p.otter) s.truth.otter = make_otter_model(*p.otter);
+  s.truth.twin = p.twin;
+  s.truth.hull = p.hull;
+  s.vessel.wind = p.wind;
+}
+
+/// vessel.wind and vessel.hull: what the vessel offers the wind and the waves (the preset's
+/// values, overridden key by key).
+void read_vessel_weather_data(MapReader& r, Scenario& s, ReadContext& ctx) {
+  {
+    MapReader w(r.node("wind"), "vessel.wind", ctx);
+    visit_params(w, s.vessel.wind);
+    w.finish();
+    if (s.vessel.wind.model == "blendermann" && !find_blendermann_ship(s.vessel.wind.ship_type)) {
+      std::vector<std::string> names;
+      std::string list;
+      for (const auto& b : blendermann_ships()) {
+        names.emplace_back(b.name);
+        list += (list.empty() ? "" : ", ") + std::string(b.name);
+      }
+      std::string msg = "found '" + s.vessel.wind.ship_type +
+                        "', expected a ship type of Blendermann's table (" + list + ")";
+      const std::string near = closest_match(s.vessel.wind.ship_type, names);
+      if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+      const YAML::Node at = w.has("ship_type") ? w.yaml()["ship_type"] : w.key_node("model");
+      ctx.error(at.IsDefined() ? at : r.yaml(), "vessel.wind.ship_type", msg);
+    }
+  }
+  MapReader h(r.node("hull"), "vessel.hull", ctx);
+  visit_params(h, s.truth.hull);
+  h.finish();
 }
 
 /// The Otter's section: its own keys, the 3-DOF keys refused (they do not describe it).
@@ -196,9 +226,16 @@ void read_vessel(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
   r.record_choice("preset", s.vessel_preset);
   if (s.truth.otter) {
     read_otter(r, s, ctx);
+    read_vessel_weather_data(r, s, ctx);
     r.finish();
     return;
   }
+  read_vessel_weather_data(r, s, ctx);
+  if (s.truth.twin && r.has("limits"))
+    ctx.error(r.key_node("limits"), "vessel.limits",
+              "the " + s.vessel_preset +
+                  " preset's limits come from its two propellers' thrust (docs/vessels.md); "
+                  "vessel.limits belongs to the vessels with eq. (6)'s box");
   if (r.has("otter"))
     ctx.error(r.key_node("otter"), "vessel.otter", "only with vessel.preset: otter");
   VesselParams& p = s.truth.params;
@@ -543,8 +580,102 @@ void read_current(const YAML::Node& n, CurrentSpec& cur, ReadContext& ctx) {
   c.finish();
 }
 
+/// environment.weather, .wind and .waves: a weather preset scaled to the vessel, then the wind's
+/// and the waves' own keys over it; then what the vessel must offer them (docs/model.md).
+void read_weather(MapReader& r, Scenario& s, ReadContext& ctx) {
+  const YAML::Node preset = r.node("weather");
+  std::vector<std::string> names;
+  std::string list;
+  for (const auto& p : weather_presets()) {
+    names.emplace_back(p.name);
+    list += (list.empty() ? "" : ", ") + std::string(p.name);
+  }
+  bool from_preset = false;
+  if (!r.refuse_empty("weather", "a weather preset (" + list + ")") && preset.IsDefined()) {
+    const std::string name = preset.IsScalar() ? preset.Scalar() : "";
+    if (auto p = find_weather_preset(name)) {
+      s.weather_preset = name;
+      if (p->wind10 > 0.0 && !(s.vessel.length > 0.0)) {
+        ctx.error(preset, "environment.weather",
+                  "the weather presets scale to the vessel's length, and this vessel's is not "
+                  "known (vessel.length is 0): give vessel.length, or the wind and waves "
+                  "themselves (environment.wind, environment.waves)");
+      } else {
+        const Weather w = weather_for(*p, s.vessel.length, s.vessel.wind.height);
+        s.truth.wind = w.wind;
+        s.truth.waves = w.waves;
+        from_preset = p->wind10 > 0.0;
+      }
+    } else {
+      std::string msg =
+          "found " + detail::describe_node(preset) + ", expected a weather preset (" + list + ")";
+      const std::string near = closest_match(name, names);
+      if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+      ctx.error(preset, "environment.weather", msg);
+    }
+  }
+  if (!s.weather_preset.empty()) r.record_choice("weather", s.weather_preset);
+  const std::size_t before = ctx.issues.size();
+  MapReader w(r.node("wind"), "environment.wind", ctx);
+  visit_params(w, s.truth.wind);
+  {
+    MapReader g(w.node("gusts"), "environment.wind.gusts", ctx);
+    visit_params(g, s.truth.wind.gusts);
+    g.finish();
+    if (s.truth.wind.gusts.std > 0.0 && !(s.truth.wind.gusts.time_constant > 0.0))
+      ctx.error(g.has("time_constant") ? g.yaml()["time_constant"] : w.key_node("gusts"),
+                "environment.wind.gusts.time_constant",
+                "gusts with std > 0 need a correlation time: a number > 0 (s)");
+  }
+  w.finish();
+  MapReader v(r.node("waves"), "environment.waves", ctx);
+  visit_params(v, s.truth.waves);
+  v.finish();
+  // Under a preset the waves come from the wind's direction unless told otherwise.
+  if (from_preset && !v.has("direction_deg")) s.truth.waves.direction = s.truth.wind.direction;
+  if (ctx.issues.size() != before) return;
+  // Where to point an error about a datum: its key if given, else the preset, else the section.
+  const auto at = [&](MapReader& m, const char* key) {
+    if (m.has(key)) return m.yaml()[key];
+    if (from_preset) return preset;
+    return m.yaml().IsDefined() ? m.yaml() : r.yaml();
+  };
+  const auto path = [&](MapReader& m, const char* key) {
+    return m.has(key) || !from_preset ? m.key_path(key) : std::string("environment.weather");
+  };
+  if (s.truth.wind.active()) {
+    if (!s.vessel.wind.known()) {
+      ctx.error(at(w, "speed"), path(w, "speed"),
+                "wind on a vessel with no wind data: give vessel.wind (model areas or "
+                "blendermann, frontal_area, lateral_area, ...; docs/model.md, Wind), or use a "
+                "preset with them (otter, wam-v)");
+    } else {
+      try {
+        s.truth.wind_load = make_wind_load(s.vessel.wind, s.vessel.length);
+      } catch (const std::invalid_argument& e) {
+        ctx.error(at(w, "speed"), "vessel.wind", e.what());
+      }
+    }
+  }
+  if (s.truth.waves.active()) {
+    if (!s.truth.hull.known()) {
+      ctx.error(at(v, "hs"), path(v, "hs"),
+                "waves on a vessel whose hull is not described: give vessel.hull "
+                "(waterline_length, waterline_beam, draft; docs/model.md, Waves), or use a "
+                "preset with them (otter, wam-v)");
+    } else {
+      try {
+        (void)make_sea(s.truth.waves);
+      } catch (const std::invalid_argument& e) {
+        ctx.error(at(v, "tp"), path(v, "tp"), e.what());
+      }
+    }
+  }
+}
+
 void read_environment(const YAML::Node& n, Scenario& s, ReadContext& ctx) {
   MapReader r(n, "environment", ctx);
+  read_weather(r, s, ctx);
   MapReader d(r.node("disturbance"), "environment.disturbance", ctx);
   const YAML::Node preset = d.node("preset");
   if (!d.refuse_empty("preset", "a disturbance preset (none, paper-weak, paper-strong)") &&
@@ -1061,6 +1192,7 @@ ControllerContext controller_context(const Scenario& s) {
   ctx.u_d = s.controller.u_d;
   ctx.speed = s.controller.speed;
   if (s.truth.otter) ctx.thrusters = otter_thrusters(*s.truth.otter);
+  if (s.truth.twin) ctx.thrusters = *s.truth.twin;
   // The sensors' noise figures, as an onboard computer has them from the datasheets.
   if (const SensorConfig& c = s.loop.sensors; c.enabled)
     ctx.measurement_noise = {c.gnss.noise_sd, c.heading.noise_sd, c.velocity.noise_sd,

@@ -50,6 +50,17 @@ const std::vector<std::string>& current_columns() {
   return cols;
 }
 
+const std::vector<std::string>& wind_columns() {
+  static const std::vector<std::string> cols = {"wind_speed", "wind_X", "wind_Y", "wind_N"};
+  return cols;
+}
+
+const std::vector<std::string>& wave_columns() {
+  static const std::vector<std::string> cols = {"wave_elevation", "drift_X", "drift_Y",
+                                                "x_wf",           "y_wf",    "psi_wf"};
+  return cols;
+}
+
 const std::vector<std::string>& otter_columns() {
   static const std::vector<std::string> cols = {"z",      "phi", "theta_pitch", "n1_cmd",
                                                 "n2_cmd", "n1",  "n2"};
@@ -82,6 +93,10 @@ std::vector<std::string> record_columns(const Controller& c, const RunMonitor* m
     for (const auto& n : otter_columns()) cols.push_back(n);
   if (truth && truth->current.active())
     for (const auto& n : current_columns()) cols.push_back(n);
+  if (truth && truth->wind.active())
+    for (const auto& n : wind_columns()) cols.push_back(n);
+  if (truth && truth->waves.active())
+    for (const auto& n : wave_columns()) cols.push_back(n);
   if (cfg && cfg->record_every > 1) {  // a decimated record: each row's window envelope
     std::vector<std::string> q = enveloped_inputs();
     q.insert(q.end(), c.signal_names().begin(), c.signal_names().end());
@@ -148,8 +163,18 @@ ClosedLoop::ClosedLoop(const LoopConfig& cfg, const PlantTruth& truth, const Ves
       current_column_(recorder && truth.current.active()
                           ? recorder->column_index(current_columns().front())
                           : Recorder::npos),
+      wind_column_(recorder && truth.wind.active() ? recorder->column_index(wind_columns().front())
+                                                   : Recorder::npos),
+      wave_column_(recorder && truth.waves.active() ? recorder->column_index(wave_columns().front())
+                                                    : Recorder::npos),
       n_(cfg.periods()) {
   state_.psi = wrap_to_pi(state_.psi);
+  if (truth.wind.active() || truth.waves.active()) {
+    weather_ = WeatherAtVessel(truth.wind, truth.wind_load, truth.waves, truth.hull,
+                               cfg.control_period, state_);
+    weather_on_ = true;
+  }
+  if (truth.twin) thrusters_ = *truth.twin;
   const ControllerContext& ctx = controller_.context();
   if (const auto* poly = std::get_if<PolylinePath>(&ctx.path);
       poly && ctx.route.acceptance_radius.size() == poly->waypoints().size())
@@ -242,11 +267,45 @@ inline BodyForce ClosedLoop::disturbance_sample(int kind) {
   return d;
 }
 
+inline BodyForce ClosedLoop::plant_force(int kind) {
+  BodyForce d = disturbance_sample(kind);
+  if (weather_on_) {
+    d.u += env_.u;
+    d.v += env_.v;
+    d.r += env_.r;
+  }
+  return d;
+}
+
 bool ClosedLoop::step() {
   if (done_) return false;
   const VesselState& s = state_;
   const double t = k_ * cfg_.control_period;  // exact multiples: no drift over long runs
-  const Measurement measured = sensors_.measure(k_, t, s);
+  Measurement measured;
+  if (weather_on_) [[unlikely]] {
+    // This period's loads, held over it, and what the sensors see: the slow state plus the
+    // first-order wave motion (docs/model.md, "Waves").
+    weather_.update(k_, s);
+    wind_now_ = weather_.wind_load();
+    drift_now_ = weather_.drift();
+    env_ = {wind_now_.u + drift_now_.u, wind_now_.v + drift_now_.v, wind_now_.r + drift_now_.r};
+    if (weather_.waves()) {
+      wave_now_ = weather_.motion();
+      const WaveMotion& w = wave_now_;
+      VesselState seen = s;
+      seen.x += w.x;
+      seen.y += w.y;
+      seen.psi = wrap_to_pi(s.psi + w.psi);
+      seen.u += w.vx;  // body axes
+      seen.v += w.vy;
+      seen.r += w.r;
+      measured = sensors_.measure(k_, t, seen);
+    } else {
+      measured = sensors_.measure(k_, t, s);
+    }
+  } else {
+    measured = sensors_.measure(k_, t, s);
+  }
   const Measurement meas = navigation_ ? navigate(measured) : measured;
   const Wrench cmd = controller_.update(meas);
   Wrench applied, limited;
@@ -264,6 +323,16 @@ bool ClosedLoop::step() {
     };
     if (inside(cmd.tau_u, limited.tau_u)) limited.tau_u = cmd.tau_u;  // the set's identity, to
     if (inside(cmd.tau_r, limited.tau_r)) limited.tau_r = cmd.tau_r;  // rounding (thrusters.hpp)
+  } else if (truth_.twin) {
+    // Two fixed propellers without shaft dynamics (the WAM-V): the command brought into their
+    // achievable set by the allocation (yaw priority), the identity inside it to rounding.
+    twin_thrusts(thrusters_, cmd, thrust);
+    applied = limited = twin_wrench(thrusters_, thrust);
+    const auto inside = [](double c, double a) {
+      return std::abs(c - a) <= 1e-9 * (1.0 + std::abs(c));
+    };
+    if (inside(cmd.tau_u, applied.tau_u)) applied.tau_u = limited.tau_u = cmd.tau_u;
+    if (inside(cmd.tau_r, applied.tau_r)) applied.tau_r = limited.tau_r = cmd.tau_r;
   } else {
     applied = limited = saturate(cmd, truth_.limits);  // eq. (6)
   }
@@ -286,7 +355,7 @@ bool ClosedLoop::step() {
   // The controller's errors are of its measured position; metrics and the record take those of
   // the true position at the controller's path variable (eq. 10), the same when both coincide.
   double x_e = g.x_e, y_e = g.y_e;
-  if (sensors_.enabled() && (meas.x != s.x || meas.y != s.y)) [[unlikely]] {
+  if ((sensors_.enabled() || weather_on_) && (meas.x != s.x || meas.y != s.y)) [[unlikely]] {
     const PathFrame truth_frame = path_frame(controller_.context().path, g.theta, s.x, s.y);
     x_e = truth_frame.x_e;
     y_e = truth_frame.y_e;
@@ -296,7 +365,8 @@ bool ClosedLoop::step() {
   distance_ += std::hypot(s.x - last_x_, s.y - last_y_);
   last_x_ = s.x;
   last_y_ = s.y;
-  energy_ += power(s, applied, truth_.otter ? thrust : nullptr) * cfg_.control_period;
+  energy_ +=
+      power(s, applied, truth_.otter || truth_.twin ? thrust : nullptr) * cfg_.control_period;
   if (progress_) progress_->add(t, s.x, s.y, g.leg, g.theta);
   const bool fault = controller_.fault() || (navigation_ && navigation_->fault());
   if (fault) [[unlikely]] {
@@ -365,6 +435,15 @@ bool ClosedLoop::step() {
       row[current_column_] = current_.now().speed;
       row[current_column_ + 1] = current_.now().direction;
     }
+    if (wind_column_ != Recorder::npos) {
+      const double o[] = {weather_.wind_speed(), wind_now_.u, wind_now_.v, wind_now_.r};
+      std::copy(std::begin(o), std::end(o), row + wind_column_);
+    }
+    if (wave_column_ != Recorder::npos) {
+      const WaveMotion& w = wave_now_;
+      const double o[] = {w.elevation, drift_now_.u, drift_now_.v, w.x, w.y, w.psi};
+      std::copy(std::begin(o), std::end(o), row + wave_column_);
+    }
     if (sensor_column_ != Recorder::npos) {
       const std::size_t n = SensorModel::column_names().size();
       sensors_.write_columns(row + sensor_column_);
@@ -417,7 +496,7 @@ bool ClosedLoop::step() {
     phasors_.reset(truth_.disturbance, t, cfg_.control_period / cfg_.substeps);
     d_next_ = phasors_.now();
   }
-  auto disturbance = [this](int kind) { return disturbance_sample(kind); };
+  auto disturbance = [this](int kind) { return plant_force(kind); };
   if (truth_.otter) return step_otter();
   VesselState next = integrate_plant_with(truth_, cfg_.integrator, cfg_.substeps, s, applied,
                                           cfg_.control_period, disturbance, current_.now());
@@ -441,10 +520,10 @@ bool ClosedLoop::advance(const VesselState& next, const char* why) {
 
 bool ClosedLoop::step_otter() {
   const double dt = cfg_.control_period / cfg_.substeps;
-  BodyForce b[3] = {disturbance_sample(0), {}, {}};  // a step's start, middle and end
+  BodyForce b[3] = {plant_force(0), {}, {}};  // a step's start, middle and end
   for (int i = 0; i < cfg_.substeps; ++i) {
-    b[1] = disturbance_sample(1);
-    b[2] = disturbance_sample(2);
+    b[1] = plant_force(1);
+    b[2] = plant_force(2);
     otter_ = otter_rk4_step(*truth_.otter, otter_, n_cmd_, current_.now(), dt, b);
     b[0] = b[2];
   }

@@ -6,10 +6,8 @@
 // the direction). The current enters the vessel models through the relative velocity
 // nu_r = nu - nu_c (maneuvering_model.hpp, otter.hpp).
 //
-// Wind and wave loads are not modelled. Their place is this room: a load model that computes
-// tau_wind and tau_wave (Fossen 2021, ch. 10) in body axes from the state and time, added to the
-// generalized force b of the Disturbance on its way into the plant (sim/integrator.hpp and the
-// closed loop's disturbance source), as the disturbance signals are today.
+// Wind and waves are this room's too (wind.hpp, waves.hpp, weather.hpp): their loads are added to
+// the generalized force b on its way into the plant, once per control period.
 #include <cstdint>
 
 #include "coxswain/core/random.hpp"

@@ -65,6 +65,7 @@ struct VesselInfo {
   double length = 0.0;  ///< m, overall length; 0 = not published (gains derived from the vessel
                         ///< then use 4 sqrt(m33 / m11), docs/equations.md)
   double nominal_speed = 1.0;  ///< m/s: the controllers' nominal surge damping is taken here
+  WindCoefficients wind;       ///< what it offers the wind (vessel.wind; the preset's)
 };
 
 /// A scenario loaded and checked: everything a run needs (docs/scenarios.md).
@@ -77,6 +78,7 @@ struct Scenario {
   PlantTruth truth;           ///< the vessel's model, deviation, limits, disturbance
   VesselInfo vessel;          ///< length, nominal speed
   std::string disturbance_preset;  ///< name of the disturbance preset ("" if none)
+  std::string weather_preset;      ///< name of the weather preset ("" if none)
   VesselState initial;             ///< the initial state
   Path path = StraightLine{};      ///< the path to follow
   Route route;                     ///< acceptance radii (and leg speeds) of a waypoint path

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "coxswain/control/controller.hpp"
+#include "coxswain/environment/weather.hpp"
 #include "coxswain/metrics/metrics.hpp"
 #include "coxswain/metrics/waypoint_progress.hpp"
 #include "coxswain/navigation/navigation_filter.hpp"
@@ -126,6 +127,11 @@ std::vector<std::string> record_columns(const Controller& c, const RunMonitor* m
 const std::vector<std::string>& otter_columns();
 /// Columns of an ocean current (its speed and direction over the period).
 const std::vector<std::string>& current_columns();
+/// Columns of a wind (its speed and its load over the period).
+const std::vector<std::string>& wind_columns();
+/// Columns of the waves (the elevation at the vessel, the drift loads over the period, the
+/// first-order motion the sensors see on top of the state).
+const std::vector<std::string>& wave_columns();
 /// Columns of the navigation filter: the estimate, its error (estimate - truth, the heading's
 /// wrapped) and the standard deviations of x, y and psi at the fusion horizon.
 const std::vector<std::string>& navigation_columns();
@@ -194,6 +200,14 @@ class ClosedLoop {
   std::size_t otter_column_;
   CurrentProcess current_;  // the truth's current, one value per period
   std::size_t current_column_;
+  // Wind and waves (truth.wind, truth.waves): evaluated once per period, held over it.
+  WeatherAtVessel weather_;
+  bool weather_on_ = false;
+  BodyForce wind_now_, drift_now_, env_;  // this period's wind load, drift, their sum
+  WaveMotion wave_now_;                   // this period's first-order wave motion
+  std::size_t wind_column_, wave_column_;
+  // The disturbance sample plus this period's wind and wave loads: what the plant is driven by.
+  BodyForce plant_force(int kind);
   // The disturbance from the phasors in the order integrate_plant_with() asks for it: kind 0 the
   // period's start (once), then per step kind 1 (its middle) and 2 (its end).
   BodyForce disturbance_sample(int kind);

@@ -8,6 +8,8 @@
 #include "coxswain/core/types.hpp"
 #include "coxswain/environment/current.hpp"
 #include "coxswain/environment/disturbance.hpp"
+#include "coxswain/environment/waves.hpp"
+#include "coxswain/environment/wind.hpp"
 #include "coxswain/vessel/maneuvering_model.hpp"
 #include "coxswain/vessel/otter.hpp"
 #include "coxswain/vessel/vessel_presets.hpp"
@@ -27,6 +29,13 @@ struct PlantTruth {
   /// horizontal nominal model, `limits` the box around the propellers' achievable set.
   std::optional<OtterModel> otter;
   CurrentSpec current;  ///< ocean current, constant or slowly varying (environment/current.hpp)
+  WindSpec wind;        ///< the wind (environment/wind.hpp); zero: none
+  WindLoad wind_load;   ///< the vessel's wind load model (make_wind_load()), when there is wind
+  WaveSpec waves;       ///< the sea state (environment/waves.hpp); hs 0: none
+  WaveHull hull;        ///< what the hull offers the waves' drift
+  /// A 3-DOF vessel driven by two fixed propellers (the WAM-V): the applied input is the command
+  /// brought into their achievable set (thrusters.hpp) instead of eq. (6)'s box.
+  std::optional<TwinThrusters> twin;
 };
 
 inline VesselState axpy(const VesselState& s, double a, const VesselState& d) {

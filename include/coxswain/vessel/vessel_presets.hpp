@@ -5,6 +5,8 @@
 #include <string_view>
 #include <vector>
 
+#include "coxswain/environment/waves.hpp"
+#include "coxswain/environment/wind.hpp"
 #include "coxswain/vessel/maneuvering_model.hpp"
 #include "coxswain/vessel/otter.hpp"
 
@@ -22,6 +24,10 @@ struct VesselPreset {
   /// A 6-DOF Otter (params, limits: its horizontal nominal model and the box around its
   /// propellers' achievable set).
   std::optional<OtterParams> otter;
+  WindCoefficients wind;  ///< what it offers the wind (model none: not known)
+  WaveHull hull;          ///< what its hull offers the waves' drift (zero: not known)
+  /// Two fixed propellers driving a 3-DOF model (the WAM-V), with their allocation.
+  std::optional<TwinThrusters> twin;
 };
 
 /// Shipped presets (docs/vessels.md gives sources and reasons).
