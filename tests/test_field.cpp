@@ -28,6 +28,18 @@ namespace {
 // feasible cases and every value of every axis.
 constexpr std::uint64_t kReducedStride = 24;
 
+// The vessel presets the shipped battery does not list (docs/field.md, "The axes"): the WAM-V,
+// whose field cases need the weather it is built for. A battery file of one's own may list it.
+const std::set<std::string, std::less<>> kPresetsNotInBattery = {"wam-v"};
+
+/// The vessel presets the shipped battery lists: every preset but kPresetsNotInBattery.
+std::set<std::string> battery_presets() {
+  std::set<std::string> presets;
+  for (const auto& p : vessel_presets())
+    if (!kPresetsNotInBattery.count(p.name)) presets.emplace(p.name);
+  return presets;
+}
+
 const FieldSpec& shipped() {
   static const FieldSpec spec = read_field_spec(kDefaultFieldBattery, {});
   return spec;
@@ -76,12 +88,12 @@ std::vector<std::string> path_names(const FieldSpec& s) {
 
 TEST(FieldGrid, ShippedBatteryListsEveryVesselPresetAndTheGridsAxes) {
   const FieldSpec& s = shipped();
-  // Every preset: the diagonal and general 3-DOF models and the 6-DOF Otter, each checked on its
-  // own steady turn (steady_state.hpp, otter_steady_state.hpp).
-  std::set<std::string> presets, listed;
-  for (const auto& p : vessel_presets()) presets.emplace(p.name);
+  // Every preset but the WAM-V: the diagonal and general 3-DOF models and the 6-DOF Otter, each
+  // checked on its own steady turn (steady_state.hpp, otter_steady_state.hpp).
+  std::set<std::string> listed;
   for (const auto& v : s.vessels) listed.insert(v.preset);
-  EXPECT_EQ(listed, presets) << "a vessel preset is missing from scenarios/field/battery.yaml";
+  EXPECT_EQ(listed, battery_presets())
+      << "a vessel preset is missing from scenarios/field/battery.yaml";
   EXPECT_EQ(s.offsets, (std::vector<double>{0, 10, 50, 200}));
   EXPECT_EQ(s.headings_deg, (std::vector<double>{0, 45, 90, 135, 180, 225, 270, 315}));
   EXPECT_EQ(s.motions, (std::vector<std::string>{"rest", "cruising"}));
@@ -769,7 +781,7 @@ TEST(FieldRun, AftcSucceedsOnTheReducedBatterysCasesWithPerfectSensorsInStillWat
   // (docs/equations.md, "Side-force shaping").
   const FieldResult& r = reduced_aftc();
   ASSERT_TRUE(r.complete);
-  ASSERT_EQ(r.spec.vessels.size(), vessel_presets().size());
+  ASSERT_EQ(r.spec.vessels.size(), battery_presets().size());
   std::uint64_t feasible = 0;
   for (const auto& c : r.cases) feasible += c.feasible();
   EXPECT_GE(feasible, 60u);
