@@ -87,6 +87,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(src/core/random.cpp src/experiment/campaign/random.cpp
                               src/sensor/sensor_channel.cpp src/environment/current.cpp
                               src/environment/wind.cpp src/environment/waves.cpp
+                              src/environment/weather.cpp
                               PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 endif()
 

@@ -175,6 +175,8 @@ ClosedLoop::ClosedLoop(const LoopConfig& cfg, const PlantTruth& truth, const Ves
     weather_on_ = true;
   }
   if (truth.twin) thrusters_ = *truth.twin;
+  measured_apart_ = sensors_.enabled() || weather_on_;
+  propeller_power_ = truth.otter || truth.twin;
   const ControllerContext& ctx = controller_.context();
   if (const auto* poly = std::get_if<PolylinePath>(&ctx.path);
       poly && ctx.route.acceptance_radius.size() == poly->waypoints().size())
@@ -267,45 +269,47 @@ inline BodyForce ClosedLoop::disturbance_sample(int kind) {
   return d;
 }
 
-inline BodyForce ClosedLoop::plant_force(int kind) {
-  BodyForce d = disturbance_sample(kind);
-  if (weather_on_) {
+Measurement ClosedLoop::measure_in_weather(double t) {
+  // This period's loads, held over it, and what the sensors see: the slow state plus the
+  // first-order wave motion (docs/model.md, "Waves").
+  const VesselState& s = state_;
+  weather_.update(k_, s);
+  wind_now_ = weather_.wind_load();
+  drift_now_ = weather_.drift();
+  env_ = {wind_now_.u + drift_now_.u, wind_now_.v + drift_now_.v, wind_now_.r + drift_now_.r};
+  if (!weather_.waves()) return sensors_.measure(k_, t, s);
+  wave_now_ = weather_.motion();
+  const WaveMotion& w = wave_now_;
+  VesselState seen = s;
+  seen.x += w.x;
+  seen.y += w.y;
+  seen.psi = wrap_to_pi(s.psi + w.psi);
+  seen.u += w.vx;  // body axes
+  seen.v += w.vy;
+  seen.r += w.r;
+  return sensors_.measure(k_, t, seen);
+}
+
+bool ClosedLoop::step_plant_in_weather(const Wrench& applied) {
+  const auto force = [this](int kind) {  // the disturbance plus this period's wind and waves
+    BodyForce d = disturbance_sample(kind);
     d.u += env_.u;
     d.v += env_.v;
     d.r += env_.r;
-  }
-  return d;
+    return d;
+  };
+  if (truth_.otter) return step_otter(force);
+  VesselState next = integrate_plant_with(truth_, cfg_.integrator, cfg_.substeps, state_, applied,
+                                          cfg_.control_period, force, current_.now());
+  next.psi = wrap_to_pi(next.psi);
+  return advance(next, out_of_bounds(next, cfg_.bounds));
 }
 
 bool ClosedLoop::step() {
   if (done_) return false;
   const VesselState& s = state_;
   const double t = k_ * cfg_.control_period;  // exact multiples: no drift over long runs
-  Measurement measured;
-  if (weather_on_) [[unlikely]] {
-    // This period's loads, held over it, and what the sensors see: the slow state plus the
-    // first-order wave motion (docs/model.md, "Waves").
-    weather_.update(k_, s);
-    wind_now_ = weather_.wind_load();
-    drift_now_ = weather_.drift();
-    env_ = {wind_now_.u + drift_now_.u, wind_now_.v + drift_now_.v, wind_now_.r + drift_now_.r};
-    if (weather_.waves()) {
-      wave_now_ = weather_.motion();
-      const WaveMotion& w = wave_now_;
-      VesselState seen = s;
-      seen.x += w.x;
-      seen.y += w.y;
-      seen.psi = wrap_to_pi(s.psi + w.psi);
-      seen.u += w.vx;  // body axes
-      seen.v += w.vy;
-      seen.r += w.r;
-      measured = sensors_.measure(k_, t, seen);
-    } else {
-      measured = sensors_.measure(k_, t, s);
-    }
-  } else {
-    measured = sensors_.measure(k_, t, s);
-  }
+  const Measurement measured = weather_on_ ? measure_in_weather(t) : sensors_.measure(k_, t, s);
   const Measurement meas = navigation_ ? navigate(measured) : measured;
   const Wrench cmd = controller_.update(meas);
   Wrench applied, limited;
@@ -355,7 +359,7 @@ bool ClosedLoop::step() {
   // The controller's errors are of its measured position; metrics and the record take those of
   // the true position at the controller's path variable (eq. 10), the same when both coincide.
   double x_e = g.x_e, y_e = g.y_e;
-  if ((sensors_.enabled() || weather_on_) && (meas.x != s.x || meas.y != s.y)) [[unlikely]] {
+  if (measured_apart_ && (meas.x != s.x || meas.y != s.y)) [[unlikely]] {
     const PathFrame truth_frame = path_frame(controller_.context().path, g.theta, s.x, s.y);
     x_e = truth_frame.x_e;
     y_e = truth_frame.y_e;
@@ -365,8 +369,7 @@ bool ClosedLoop::step() {
   distance_ += std::hypot(s.x - last_x_, s.y - last_y_);
   last_x_ = s.x;
   last_y_ = s.y;
-  energy_ +=
-      power(s, applied, truth_.otter || truth_.twin ? thrust : nullptr) * cfg_.control_period;
+  energy_ += power(s, applied, propeller_power_ ? thrust : nullptr) * cfg_.control_period;
   if (progress_) progress_->add(t, s.x, s.y, g.leg, g.theta);
   const bool fault = controller_.fault() || (navigation_ && navigation_->fault());
   if (fault) [[unlikely]] {
@@ -435,14 +438,16 @@ bool ClosedLoop::step() {
       row[current_column_] = current_.now().speed;
       row[current_column_ + 1] = current_.now().direction;
     }
-    if (wind_column_ != Recorder::npos) {
-      const double o[] = {weather_.wind_speed(), wind_now_.u, wind_now_.v, wind_now_.r};
-      std::copy(std::begin(o), std::end(o), row + wind_column_);
-    }
-    if (wave_column_ != Recorder::npos) {
-      const WaveMotion& w = wave_now_;
-      const double o[] = {w.elevation, drift_now_.u, drift_now_.v, w.x, w.y, w.psi};
-      std::copy(std::begin(o), std::end(o), row + wave_column_);
+    if (weather_on_) [[unlikely]] {
+      if (wind_column_ != Recorder::npos) {
+        const double o[] = {weather_.wind_speed(), wind_now_.u, wind_now_.v, wind_now_.r};
+        std::copy(std::begin(o), std::end(o), row + wind_column_);
+      }
+      if (wave_column_ != Recorder::npos) {
+        const WaveMotion& w = wave_now_;
+        const double o[] = {w.elevation, drift_now_.u, drift_now_.v, w.x, w.y, w.psi};
+        std::copy(std::begin(o), std::end(o), row + wave_column_);
+      }
     }
     if (sensor_column_ != Recorder::npos) {
       const std::size_t n = SensorModel::column_names().size();
@@ -496,8 +501,10 @@ bool ClosedLoop::step() {
     phasors_.reset(truth_.disturbance, t, cfg_.control_period / cfg_.substeps);
     d_next_ = phasors_.now();
   }
-  auto disturbance = [this](int kind) { return plant_force(kind); };
-  if (truth_.otter) return step_otter();
+  if (weather_on_) [[unlikely]]
+    return step_plant_in_weather(applied);
+  auto disturbance = [this](int kind) { return disturbance_sample(kind); };
+  if (truth_.otter) return step_otter(disturbance);
   VesselState next = integrate_plant_with(truth_, cfg_.integrator, cfg_.substeps, s, applied,
                                           cfg_.control_period, disturbance, current_.now());
   next.psi = wrap_to_pi(next.psi);
@@ -518,12 +525,13 @@ bool ClosedLoop::advance(const VesselState& next, const char* why) {
   return true;
 }
 
-bool ClosedLoop::step_otter() {
+template <class Force>
+bool ClosedLoop::step_otter(Force&& force) {
   const double dt = cfg_.control_period / cfg_.substeps;
-  BodyForce b[3] = {plant_force(0), {}, {}};  // a step's start, middle and end
+  BodyForce b[3] = {force(0), {}, {}};  // a step's start, middle and end
   for (int i = 0; i < cfg_.substeps; ++i) {
-    b[1] = plant_force(1);
-    b[2] = plant_force(2);
+    b[1] = force(1);
+    b[2] = force(2);
     otter_ = otter_rk4_step(*truth_.otter, otter_, n_cmd_, current_.now(), dt, b);
     b[0] = b[2];
   }

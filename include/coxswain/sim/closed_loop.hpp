@@ -203,15 +203,27 @@ class ClosedLoop {
   // Wind and waves (truth.wind, truth.waves): evaluated once per period, held over it.
   WeatherAtVessel weather_;
   bool weather_on_ = false;
+  // Set once at construction, one test each a period: what the controller measures may differ
+  // from the truth (sensors, or the waves' motion); the energy is each propeller's (the Otter, a
+  // vessel with fixed propellers).
+  bool measured_apart_ = false, propeller_power_ = false;
   BodyForce wind_now_, drift_now_, env_;  // this period's wind load, drift, their sum
   WaveMotion wave_now_;                   // this period's first-order wave motion
   std::size_t wind_column_, wave_column_;
-  // The disturbance sample plus this period's wind and wave loads: what the plant is driven by.
-  BodyForce plant_force(int kind);
+  // The weather's parts of a period, each behind one test of weather_on_ in step(), so that a
+  // period without weather costs what it costs without them: what the sensors measure (this
+  // period's loads, and the slow state plus the first-order wave motion), and the plant's step
+  // driven by the disturbance plus this period's wind and wave loads. Cold: the compiler's
+  // inlining budget of the unit goes to the period without weather (its plant derivative inlined
+  // into the integrator), not to these (docs/performance.md, "What makes it fast").
+  [[gnu::cold]] Measurement measure_in_weather(double t);
+  [[gnu::cold]] bool step_plant_in_weather(const Wrench& applied);
   // The disturbance from the phasors in the order integrate_plant_with() asks for it: kind 0 the
   // period's start (once), then per step kind 1 (its middle) and 2 (its end).
   BodyForce disturbance_sample(int kind);
-  bool step_otter();
+  // The Otter's RK4 steps over the period, driven by `force(kind)` (kinds as above).
+  template <class Force>
+  bool step_otter(Force&& force);
   /// Takes `next` as the state, or ends the run as diverged for the reason `why` (non-null).
   bool advance(const VesselState& next, const char* why);
   long k_ = 0, n_ = 0;
