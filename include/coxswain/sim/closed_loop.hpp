@@ -213,10 +213,11 @@ class ClosedLoop {
   // The weather's parts of a period, each behind one test of weather_on_ in step(), so that a
   // period without weather costs what it costs without them: what the sensors measure (this
   // period's loads, and the slow state plus the first-order wave motion), and the plant's step
-  // driven by the disturbance plus this period's wind and wave loads. Cold: the compiler's
-  // inlining budget of the unit goes to the period without weather (its plant derivative inlined
-  // into the integrator), not to these (docs/performance.md, "What makes it fast").
-  [[gnu::cold]] Measurement measure_in_weather(double t);
+  // driven by the disturbance plus this period's wind and wave loads. The plant's step is cold:
+  // the compiler's inlining budget of the unit goes to the period without weather (its plant
+  // derivative inlined into the integrator), not to this second integrator (docs/performance.md,
+  // "What makes it fast").
+  Measurement measure_in_weather(double t);
   [[gnu::cold]] bool step_plant_in_weather(const Wrench& applied);
   // The disturbance from the phasors in the order integrate_plant_with() asks for it: kind 0 the
   // period's start (once), then per step kind 1 (its middle) and 2 (its end).
