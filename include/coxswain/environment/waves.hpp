@@ -123,9 +123,13 @@ Sea make_sea(const WaveSpec& w);
 /// The first-order (wave-frequency) motion at the vessel: NED displacement and velocity of the
 /// position, heading and yaw rate, and the elevation there.
 struct WaveMotion {
-  double x = 0.0, y = 0.0, psi = 0.0;  ///< m, m, rad
-  double vx = 0.0, vy = 0.0, r = 0.0;  ///< m/s (NED), m/s, rad/s
-  double elevation = 0.0;              ///< m
+  double x = 0.0;          ///< north displacement (m)
+  double y = 0.0;          ///< east displacement (m)
+  double psi = 0.0;        ///< heading (rad)
+  double vx = 0.0;         ///< north velocity (m/s; surge in WeatherAtVessel::motion())
+  double vy = 0.0;         ///< east velocity (m/s; sway in WeatherAtVessel::motion())
+  double r = 0.0;          ///< yaw rate (rad/s)
+  double elevation = 0.0;  ///< the surface's elevation at the vessel (m)
 };
 
 /// The sea at a moving vessel, one value per step h (the closed loop's refresh interval, a

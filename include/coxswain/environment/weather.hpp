@@ -54,8 +54,11 @@ class WeatherAtVessel {
   /// the control period, s0 the state at t = 0.
   WeatherAtVessel(const WindSpec& wind, const WindLoad& load, const WaveSpec& waves,
                   const WaveHull& hull, double h, const VesselState& s0);
+  /// Wind or waves (a default-constructed one has neither).
   bool active() const { return wind_on_ || waves_on_; }
+  /// The wind is on.
   bool wind() const { return wind_on_; }
+  /// The waves are on.
   bool waves() const { return waves_on_; }
   /// Control periods per refresh.
   int stride() const { return stride_; }

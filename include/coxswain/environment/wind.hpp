@@ -127,13 +127,19 @@ void visit_params(V& v, WindCoefficients& c) {
 
 /// The wind load model ready to evaluate: constants folded once (make_wind_load()).
 struct WindLoad {
-  bool blendermann = false;             ///< false: the areas model
-  double kx = 0.0, ky = 0.0, kn = 0.0;  ///< areas: X = -kx V u, Y = -ky V v, N = -kn u v
-  double qx = 0.0, qy = 0.0,
-         qn = 0.0;  ///< blendermann: rho_a A_F / 2, rho_a A_L / 2, rho_a A_L L / 2
-  double cd_t = 0.0, cd_l_bow = 0.0, cd_l_stern = 0.0, delta = 0.0;  ///< blendermann's table row
-  double sl_over_l = 0.0;                                            ///< blendermann: s_L / L
-  double af_over_al = 0.0;                                           ///< blendermann: A_F / A_L
+  bool blendermann = false;  ///< false: the areas model
+  double kx = 0.0;           ///< areas: X = -kx V u
+  double ky = 0.0;           ///< areas: Y = -ky V v
+  double kn = 0.0;           ///< areas: N = -kn u v
+  double qx = 0.0;           ///< blendermann: rho_a A_F / 2
+  double qy = 0.0;           ///< blendermann: rho_a A_L / 2
+  double qn = 0.0;           ///< blendermann: rho_a A_L L / 2
+  double cd_t = 0.0;         ///< blendermann: CD_t
+  double cd_l_bow = 0.0;     ///< blendermann: CD_l,AF(0), the wind from ahead
+  double cd_l_stern = 0.0;   ///< blendermann: CD_l,AF(pi), the wind from astern
+  double delta = 0.0;        ///< blendermann: delta, the cross-force parameter
+  double sl_over_l = 0.0;    ///< blendermann: s_L / L
+  double af_over_al = 0.0;   ///< blendermann: A_F / A_L
 };
 
 /// The load model of coefficients `c` on a vessel of overall length `length` (m); throws
@@ -143,7 +149,9 @@ WindLoad make_wind_load(const WindCoefficients& c, double length);
 /// The coefficients (C_X, C_Y, C_N) at the relative wind angle gamma (rad, Fossen's gamma_rw:
 /// 0 head wind, positive from port), for tests and docs.
 struct WindCoefficientValues {
-  double cx, cy, cn;  ///< C_X, C_Y, C_N
+  double cx;  ///< C_X
+  double cy;  ///< C_Y
+  double cn;  ///< C_N
 };
 WindCoefficientValues wind_coefficients_at(const WindLoad& w, double gamma);
 
