@@ -274,7 +274,9 @@ TEST(WaypointCsv, BadInputIsLocatedByLineAndColumn) {
                         Case{"lat,lon\n63,10\n91,10\n", "beyond +-90 deg", 3, 1},
                         Case{"x,y,acceptance_radius\n0,0,0\n1,1,2\n", "radius > 0", 2, 5},
                         Case{"x,z\n0,0\n", "unknown column 'z'", 1, 3},
-                        Case{"x,y\n0,0\n", "expected at least 2", 0, 0}}) {
+                        Case{"x,y\n0,0\n", "expected at least 2", 0, 0},
+                        Case{"lat,lon\n# no waypoint\n", "found 0 waypoint(s)", 0, 0},
+                        Case{"lat,lon\n63,10\n", "found 1 waypoint(s)", 0, 0}}) {
     std::vector<InputIssue> issues;
     read_waypoint_csv(c.text, "r.csv", 5.0, issues);
     ASSERT_FALSE(issues.empty()) << c.text;

@@ -472,6 +472,13 @@ Mission read_waypoint_csv(const std::string& text, const std::string& file, doub
     return m;
   }
   if (issues.size() != before) return m;
+  // Counted before the geodetic frame, which the first waypoint sets.
+  if (m.waypoints.size() < 2) {
+    issues.push_back(
+        {file, 0, 0, "",
+         "found " + std::to_string(m.waypoints.size()) + " waypoint(s), expected at least 2"});
+    return m;
+  }
   if (geodetic) {
     if (std::abs(geo.front().lat_deg) == 90.0) {
       issues.push_back(
@@ -486,12 +493,6 @@ Mission read_waypoint_csv(const std::string& text, const std::string& file, doub
       if (!why.empty()) issues.push_back({file, lines[k], 1, "lat", why});
     }
     if (issues.size() != before) return m;
-  }
-  if (m.waypoints.size() < 2) {
-    issues.push_back(
-        {file, 0, 0, "",
-         "found " + std::to_string(m.waypoints.size()) + " waypoint(s), expected at least 2"});
-    return m;
   }
   for (std::size_t k = 1; k < m.waypoints.size(); ++k)
     if (std::hypot(m.waypoints[k].x - m.waypoints[k - 1].x,
