@@ -812,21 +812,33 @@ TEST(FieldRun, AftcSucceedsOnPaperUsvAndTheDiagonalCyberShipEverywhereAndOnTheOt
   EXPECT_GE(expect_success(r, kept), 70u);
 }
 
+namespace {
+
+/// Case i of the shipped battery, which has noisy sensors, as a scenario in `sc`; expects robust
+/// AFTC to hold the tail bound and both activity bounds on it.
+void expect_noisy_case_succeeds(std::uint64_t i, Scenario& sc) {
+  const FieldSpec& s = shipped();
+  const FieldCase c = field_case(s, i);
+  ASSERT_NE(s.case_value(FieldAxis::sensors, c.at), "perfect");
+  sc = field_case_scenario(s, c);
+  const Metrics on = run_scenario(sc, "aftc").result.metrics;
+  EXPECT_LT(on.activity_tau_u, 0.1);
+  EXPECT_LT(on.activity_tau_r, 0.1);
+  EXPECT_LT(on.rms_ye_tail, 0.1);
+}
+
+}  // namespace
+
 TEST(FieldRun, WithoutTheNoiseFilterTheInputsSweepTheirRangeUnderNoise) {
   // The same cases with noise_filter = 0: d_hat and psi_dc'' unfiltered, the activity of at
   // least one input beyond the 0.1 1/s bound, on paper-usv with RTK on the circle (case 279) and
   // the diagonal CyberShip II with motion capture on the circle (case 1404); with the filter
   // both pass.
-  const FieldSpec& s = shipped();
   for (const std::uint64_t i : {279u, 1404u}) {
     SCOPED_TRACE("case " + std::to_string(i));
-    const FieldCase c = field_case(s, i);
-    ASSERT_NE(s.case_value(FieldAxis::sensors, c.at), "perfect");
-    Scenario sc = field_case_scenario(s, c);
-    const Metrics on = run_scenario(sc, "aftc").result.metrics;
-    EXPECT_LT(on.activity_tau_u, 0.1);
-    EXPECT_LT(on.activity_tau_r, 0.1);
-    EXPECT_LT(on.rms_ye_tail, 0.1);
+    Scenario sc;
+    expect_noisy_case_succeeds(i, sc);
+    ASSERT_FALSE(::testing::Test::HasFatalFailure());
     sc.controller.aftc.noise_filter.noise_filter = 0.0;
     const Metrics off = run_scenario(sc, "aftc").result.metrics;
     EXPECT_GT(std::max(off.activity_tau_u, off.activity_tau_r), 0.1);
@@ -840,16 +852,11 @@ TEST(FieldRun, TheNoisyMeasurementRulesOfTheSideslipAndCommandFiltersEachDecideA
   // 0.1 Delta / u_d (0.64 s: Delta = 4 u_d m33 / d33 there) instead of 0.2 Delta / u_d; the
   // diagonal CyberShip II with motion capture at twice its speed (case 1076) exceeds the yaw
   // activity bound without the command filter of two control periods.
-  const FieldSpec& s = shipped();
   for (const std::uint64_t i : {412u, 1076u}) {
     SCOPED_TRACE("case " + std::to_string(i));
-    const FieldCase c = field_case(s, i);
-    ASSERT_NE(s.case_value(FieldAxis::sensors, c.at), "perfect");
-    Scenario sc = field_case_scenario(s, c);
-    const Metrics on = run_scenario(sc, "aftc").result.metrics;
-    EXPECT_LT(on.rms_ye_tail, 0.1);
-    EXPECT_LT(on.activity_tau_u, 0.1);
-    EXPECT_LT(on.activity_tau_r, 0.1);
+    Scenario sc;
+    expect_noisy_case_succeeds(i, sc);
+    ASSERT_FALSE(::testing::Test::HasFatalFailure());
     if (i == 412u) {
       sc.controller.aftc.course_to_heading.sideslip_filter_time = 0.64;
       EXPECT_GT(run_scenario(sc, "aftc").result.metrics.rms_ye_tail, 0.2);
