@@ -199,6 +199,16 @@ TEST(WrongWayCourse, RobustRulesSlowTheGuidanceBelowTheZero) {
     // The side-force shaping's averages over 1 / z ("Side-force shaping"); none in the paper's.
     EXPECT_DOUBLE_EQ(p.side_force.frequency_time, 1.0 / z) << u_d;
     EXPECT_EQ(resolve_aftc_params(AftcParams::paper(), ctx).side_force.frequency_time, 0.0);
+    // With noisy measurements no shaping unless given; the rest of the channel is unchanged.
+    ControllerContext noisy = ctx;
+    noisy.measurement_noise.position = 0.001;
+    const AftcConfig n = resolve_aftc_params(AftcParams{}, noisy);
+    EXPECT_EQ(n.side_force.frequency_time, 0.0) << u_d;
+    EXPECT_EQ(n.side_force.filter_time, p.side_force.filter_time) << u_d;
+    EXPECT_EQ(n.law.Delta, Delta) << u_d;
+    AftcParams given;
+    given.side_force.side_force_frequency_time = 30.0;
+    EXPECT_EQ(resolve_aftc_params(given, noisy).side_force.frequency_time, 30.0) << u_d;
     // r_d_max: the rate whose steady turn of the nominal model slips 0.5 rad (below 2 u_d / L
     // and 0.8 tau_r / d33 for this hull), found on the general model's own steady turn.
     const double U = u_d / std::cos(0.5);

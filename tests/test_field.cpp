@@ -10,6 +10,7 @@
 #include <set>
 
 #include "cli_helpers.hpp"
+#include "coxswain/control/aftc/rules.hpp"
 #include "coxswain/core/math.hpp"
 #include "coxswain/experiment/field.hpp"
 #include "coxswain/experiment/output.hpp"
@@ -845,14 +846,16 @@ TEST(FieldRun, WithoutTheNoiseFilterTheInputsSweepTheirRangeUnderNoise) {
   }
 }
 
-TEST(FieldRun, TheNoisyMeasurementRulesOfTheSideslipAndCommandFiltersEachDecideACase) {
-  // Two cases of the shipped battery that succeed with the robust profile's rules for noisy
+TEST(FieldRun, TheNoisyMeasurementRulesEachDecideACase) {
+  // Three cases of the shipped battery that succeed with the robust profile's rules for noisy
   // measurements and fail without one of them: paper-usv with RTK in a constant current at 1.5
   // times its speed (case 412) oscillates in its tail with the measured sideslip filtered over
   // 0.1 Delta / u_d (0.64 s: Delta = 4 u_d m33 / d33 there) instead of 0.2 Delta / u_d; the
   // diagonal CyberShip II with motion capture at twice its speed (case 1076) exceeds the yaw
-  // activity bound without the command filter of two control periods.
-  for (const std::uint64_t i : {412u, 1076u}) {
+  // activity bound without the command filter of two control periods; the full CyberShip II
+  // with motion capture and dropouts on the straight line at its speed (case 2057) misses the
+  // tail bound with the side-force shaping of exact measurements (averaged over 1 / z).
+  for (const std::uint64_t i : {412u, 1076u, 2057u}) {
     SCOPED_TRACE("case " + std::to_string(i));
     Scenario sc;
     expect_noisy_case_succeeds(i, sc);
@@ -860,9 +863,15 @@ TEST(FieldRun, TheNoisyMeasurementRulesOfTheSideslipAndCommandFiltersEachDecideA
     if (i == 412u) {
       sc.controller.aftc.course_to_heading.sideslip_filter_time = 0.64;
       EXPECT_GT(run_scenario(sc, "aftc").result.metrics.rms_ye_tail, 0.2);
-    } else {
+    } else if (i == 1076u) {
       sc.controller.aftc.command_filter.command_filter = 0.0;
       EXPECT_GT(run_scenario(sc, "aftc").result.metrics.activity_tau_r, 0.11);
+    } else {
+      const ControllerContext ctx = controller_context(sc);
+      const double z = course_response(ctx.nominal, ctx.nominal_terms, ctx.u_d).zero;
+      ASSERT_GT(z, 0.0);
+      sc.controller.aftc.side_force.side_force_frequency_time = 1.0 / z;
+      EXPECT_GT(run_scenario(sc, "aftc").result.metrics.rms_ye_tail, 0.3);
     }
   }
 }

@@ -29,11 +29,18 @@ SideForceChannel::Config SideForceChannel::resolve(const SideForceChannelParams&
         "side_force_filter_time", p.side_force_filter_time, model_sideslip ? 2.5 / omega_h : 0.0,
         model_sideslip ? "2.5 / omega_h (model)" : "0 (no model sideslip)");
     // The frequency averaged over 1 / z, about the time the zero takes to act: a sinusoid's
-    // estimate needs no longer (it does not ripple), a transient's is forgotten then.
-    const bool shaped = model_sideslip && out.filter_time > 0.0 && rc.course.zero > 0.0;
+    // estimate needs no longer (it does not ripple), a transient's is forgotten then. With noisy
+    // measurements no shaping: the side force then carries the velocity estimate's error, which
+    // the shaping's gain and lead pass on to psi_d as if it were a tone; its unshaped compensation
+    // holds more cases (docs/decisions/2026-12-25-no-shaping-with-noisy-sensors.md).
+    const bool zero = model_sideslip && out.filter_time > 0.0 && rc.course.zero > 0.0;
+    const bool noisy = rc.ctx.measurement_noise.any();
+    const bool shaped = zero && !noisy;
     out.frequency_time = log.derive("side_force_frequency_time", p.side_force_frequency_time,
                                     shaped ? 1.0 / rc.course.zero : 0.0,
-                                    shaped ? "1 / z (the course's zero)" : "0 (no zero)");
+                                    shaped  ? "1 / z (the course's zero)"
+                                    : !zero ? "0 (no zero)"
+                                            : "0 (noisy sensors)");
   } else {
     out.filter_time =
         log.derive("side_force_filter_time", p.side_force_filter_time, 0.0, "paper: 0");

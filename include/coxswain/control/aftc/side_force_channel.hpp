@@ -46,7 +46,7 @@ void visit_params(V& v, SideForceChannelParams& p) {
            "frequency estimated in it (gain and lead of the course's right-half-plane zero z at "
            "that frequency, the filters' lags taken back there), the estimate averaged over two "
            "cascaded windows of this time constant; auto = 1 / z where the course has such a "
-           "zero, else 0; 0 = off");
+           "zero and the measurements are exact, else 0; 0 = off");
   visit_switch(v, "shaping_turn_zero", p.shaping_turn_zero,
                "robust, with side_force_frequency_time > 0: the shaping's zero z taken at the "
                "compensated turn, z (d22 + 2 d22_v |v| + 3 d22_vv v^2) / d22 with v = u times the "
