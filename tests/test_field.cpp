@@ -18,6 +18,7 @@
 #include "coxswain/path/path.hpp"
 #include "coxswain/sensor/sensor_config.hpp"
 #include "coxswain/vessel/steady_state.hpp"
+#include "coxswain/vessel/vessel_presets.hpp"
 
 namespace fs = std::filesystem;
 using namespace coxswain;
@@ -29,15 +30,10 @@ namespace {
 // feasible cases and every value of every axis.
 constexpr std::uint64_t kReducedStride = 24;
 
-// The vessel presets the shipped battery does not list (docs/field.md, "The axes"): the WAM-V,
-// whose field cases need the weather it is built for. A battery file of one's own may list it.
-const std::set<std::string, std::less<>> kPresetsNotInBattery = {"wam-v"};
-
-/// The vessel presets the shipped battery lists: every preset but kPresetsNotInBattery.
+/// The vessel presets: the shipped battery lists every one.
 std::set<std::string> battery_presets() {
   std::set<std::string> presets;
-  for (const auto& p : vessel_presets())
-    if (!kPresetsNotInBattery.count(p.name)) presets.emplace(p.name);
+  for (const auto& p : vessel_presets()) presets.emplace(p.name);
   return presets;
 }
 
@@ -89,8 +85,8 @@ std::vector<std::string> path_names(const FieldSpec& s) {
 
 TEST(FieldGrid, ShippedBatteryListsEveryVesselPresetAndTheGridsAxes) {
   const FieldSpec& s = shipped();
-  // Every preset but the WAM-V: the diagonal and general 3-DOF models and the 6-DOF Otter, each
-  // checked on its own steady turn (steady_state.hpp, otter_steady_state.hpp).
+  // Every preset: the diagonal and general 3-DOF models, the 6-DOF Otter and the twin-hull
+  // WAM-V, each checked on its own steady turn (steady_state.hpp, otter_steady_state.hpp).
   std::set<std::string> listed;
   for (const auto& v : s.vessels) listed.insert(v.preset);
   EXPECT_EQ(listed, battery_presets())
@@ -117,6 +113,18 @@ TEST(FieldGrid, ShippedBatteryListsEveryVesselPresetAndTheGridsAxes) {
         basin ? (std::vector<std::string>{"perfect", "motion-capture", "motion-capture-dropouts"})
               : (std::vector<std::string>{"perfect", "rtk-gnss-compass", "gnss-compass"}))
         << v.preset;
+  }
+  // Weather: calm and the breeze for the hulls with wind and hull data (the Otter, the WAM-V),
+  // calm for the others; the WAM-V at its preset's nominal speed.
+  for (const auto& v : s.vessels) {
+    const VesselPreset p = *find_vessel_preset(v.preset);
+    const bool weather = p.length > 0.0 && p.wind.known() && p.hull.known();
+    EXPECT_EQ(v.weather, weather ? (std::vector<std::string>{"calm", "breeze"})
+                                 : (std::vector<std::string>{"calm", "calm"}))
+        << v.preset;
+    if (v.preset == "wam-v") {
+      EXPECT_EQ(v.nominal_speed, p.nominal_speed);
+    }
   }
   ASSERT_EQ(s.currents.size(), 3u);
   EXPECT_EQ(s.currents[0].speed_fraction, 0.0);
@@ -160,31 +168,43 @@ TEST(FieldGrid, EveryValueAppearsEvenlyAndTheCycledAxesMeetEveryFactorialValue) 
   std::map<std::pair<std::size_t, std::size_t>, std::uint64_t> joint;  // (motion, speed)
   // Per value of each factorial axis: the (motion, speed) and (sensors, current) pairs met.
   using Pair = std::pair<std::size_t, std::size_t>;
-  std::array<std::vector<std::set<Pair>>, kFieldFactorialAxes> met, met_env;
+  // Per value of each factorial axis: the weather met with each sensor set and each current.
+  std::array<std::vector<std::set<Pair>>, kFieldFactorialAxes> met, met_env, met_weather;
   for (std::size_t a = 0; a < kFieldFactorialAxes; ++a) {
     met[a].resize(count[a].size());
     met_env[a].resize(count[a].size());
+    met_weather[a].resize(count[a].size());
   }
   std::set<Pair> env_pairs, cycled;  // (sensors, current); (motion-speed k, sensors)
+  // (weather, motion-speed k), (weather, sensors), (weather, current)
+  std::set<Pair> weather_ms, weather_sensors, weather_current;
   for (std::uint64_t i = 0; i < n; ++i) {
     const auto v = field_axis_indices(s, i);
     for (std::size_t a = 0; a < kFieldAxes; ++a) ++count[a][v[a]];
     const auto ms = std::make_pair(at(v, FieldAxis::motion), at(v, FieldAxis::speed));
     const auto env = std::make_pair(at(v, FieldAxis::sensors), at(v, FieldAxis::current));
+    const std::size_t w = at(v, FieldAxis::weather),
+                      k = ms.first * s.speed_factors.size() + ms.second;
     ++joint[ms];
     env_pairs.insert(env);
-    cycled.insert({ms.first * s.speed_factors.size() + ms.second, env.first});
+    cycled.insert({k, env.first});
+    weather_ms.insert({w, k});
+    weather_sensors.insert({w, env.first});
+    weather_current.insert({w, env.second});
     for (std::size_t a = 0; a < kFieldFactorialAxes; ++a) {
       met[a][v[a]].insert(ms);
       met_env[a][v[a]].insert(env);
+      met_weather[a][v[a]].insert({w, env.first});
+      met_weather[a][v[a]].insert({w, s.axis_size(FieldAxis::sensors) + env.second});
     }
   }
-  // The factorial axes and the (motion, speed) pairs exactly evenly; sensors and current, whose
-  // sizes (3) divide no factorial axis, within 1 % of even.
+  // The factorial axes, the (motion, speed) pairs and the weather (2 values, as the offsets'
+  // 4) exactly evenly; sensors and current, whose sizes (3) divide no factorial axis, within 1 %
+  // of even.
   for (std::size_t a = 0; a < kFieldAxes; ++a)
     for (std::size_t v = 0; v < count[a].size(); ++v) {
       const double even = static_cast<double>(n) / static_cast<double>(count[a].size());
-      if (a <= static_cast<std::size_t>(FieldAxis::speed))
+      if (a <= static_cast<std::size_t>(FieldAxis::speed) || FieldAxis(a) == FieldAxis::weather)
         EXPECT_EQ(count[a][v], n / count[a].size()) << field_axis_name(FieldAxis(a)) << " " << v;
       else
         EXPECT_NEAR(static_cast<double>(count[a][v]), even, 0.01 * even)
@@ -199,10 +219,20 @@ TEST(FieldGrid, EveryValueAppearsEvenlyAndTheCycledAxesMeetEveryFactorialValue) 
   const std::size_t envs = s.axis_size(FieldAxis::sensors) * s.axis_size(FieldAxis::current);
   EXPECT_EQ(env_pairs.size(), envs);
   EXPECT_EQ(cycled.size(), pairs * s.axis_size(FieldAxis::sensors));
+  // Every value of every factorial axis meets every weather with every sensor set and in every
+  // current; the weather is aliased with neither of them nor with the (motion, speed) cycle.
+  const std::size_t weathers = s.axis_size(FieldAxis::weather);
+  ASSERT_EQ(weathers, 2u);
+  EXPECT_EQ(weather_ms.size(), weathers * pairs);
+  EXPECT_EQ(weather_sensors.size(), weathers * s.axis_size(FieldAxis::sensors));
+  EXPECT_EQ(weather_current.size(), weathers * s.axis_size(FieldAxis::current));
   for (std::size_t a = 0; a < kFieldFactorialAxes; ++a)
     for (std::size_t v = 0; v < met[a].size(); ++v) {
       EXPECT_EQ(met[a][v].size(), pairs) << field_axis_name(FieldAxis(a)) << " " << v;
       EXPECT_EQ(met_env[a][v].size(), envs) << field_axis_name(FieldAxis(a)) << " " << v;
+      EXPECT_EQ(met_weather[a][v].size(),
+                weathers * (s.axis_size(FieldAxis::sensors) + s.axis_size(FieldAxis::current)))
+          << field_axis_name(FieldAxis(a)) << " " << v;
     }
 }
 
@@ -332,8 +362,9 @@ TEST(FieldCases, AVesselsPathScaleScalesItsMissionsStartsAndDurations) {
   // of radius 50 m at 25 m, the start 50 m off at 25 m, the 160 m sailed at 80 m, at 1x
   // (0.2 m/s): duration ceil(((25 + 80) / 0.2 + 2 m11 / d11) / 0.8).
   const fs::path file = scratch_dir("field_path_scale") / "battery.yaml";
-  write_text(file, battery_with("motion-capture-dropouts]}",
-                                "motion-capture-dropouts], path_scale: 0.5}"));
+  write_text(file,
+             battery_with("motion-capture-dropouts], weather: [calm, calm]}",
+                          "motion-capture-dropouts], weather: [calm, calm], path_scale: 0.5}"));
   const FieldSpec s = read_field_spec(file.string(), {});
   ASSERT_EQ(s.vessels[1].preset, "cybership2-diagonal");
   ASSERT_EQ(s.vessels[1].path_scale, 0.5);
@@ -567,13 +598,20 @@ TEST(FieldBadInput, LocatedMessageExit2AndNothingWritten) {
        "field.vessels.1.preset", "did you mean 'cybership2'"},
       {"{preset: otter, speed: 1.5,", "{preset: otter, speed: 1.5, deviation: {k_u: 0.1},",
        "field.vessels.3.deviation", "6-DOF model"},
-      {"sensors: [perfect, motion-capture, motion-capture-dropouts]}",
-       "sensors: [perfect, motion-capture, motion-captur]}", "field.vessels.1.sensors.2",
+      {"sensors: [perfect, motion-capture, motion-capture-dropouts],",
+       "sensors: [perfect, motion-capture, motion-captur],", "field.vessels.1.sensors.2",
        "expected a sensor preset"},
-      {"sensors: [perfect, motion-capture, motion-capture-dropouts]}",
-       "sensors: [perfect, motion-capture]}", "field.vessels.1.sensors", "expected 3 sensor sets"},
-      {"motion-capture-dropouts]}", "motion-capture-dropouts], path_scale: 0}",
+      {"sensors: [perfect, motion-capture, motion-capture-dropouts],",
+       "sensors: [perfect, motion-capture],", "field.vessels.1.sensors", "expected 3 sensor sets"},
+      {"motion-capture-dropouts], weather: [calm, calm]}",
+       "motion-capture-dropouts], weather: [calm, calm], path_scale: 0}",
        "field.vessels.1.path_scale", "expected"},
+      {"weather: [calm, breeze]}", "weather: [calm, breze]}", "field.vessels.3.weather.1",
+       "did you mean 'breeze'"},
+      {"weather: [calm, breeze]}", "weather: [calm]}", "field.vessels.3.weather",
+       "expected 2 weathers"},
+      {"weather: [calm, calm]}", "weather: [calm, fresh]}", "field.vessels.0.weather.1",
+       "vessel's length"},
       {"{name: constant, speed: 0.2}", "{name: constant, speed: 0.2, speed_std: 0.1}",
        "field.currents.1.time_constant", "needs a time_constant"},
       {"{name: constant, speed: 0.2}", "{name: constant, speed: -0.2}", "field.currents.1.speed",
@@ -596,7 +634,9 @@ TEST(FieldBadInput, LocatedMessageExit2AndNothingWritten) {
   for (const auto& b : cases) {
     SCOPED_TRACE(b.to);
     const fs::path file = work / "battery.yaml";
-    write_text(file, battery_with(b.from, b.to));
+    const std::string text = battery_with(b.from, b.to);
+    if (text == shipped_scenario_text(kDefaultFieldBattery)) continue;  // not the whole battery
+    write_text(file, text);
     const fs::path out = work / "out";
     const auto r =
         run_cli("field '" + file.string() + "' --out '" + out.string() + "' --quiet", work);
@@ -613,7 +653,7 @@ TEST(FieldBadInput, LocatedMessageExit2AndNothingWritten) {
   const std::vector<std::pair<std::string, std::string>> args = {
       {"field --stride 0" + o, "--stride"},
       {"field --stride -3" + o, "--stride"},
-      {"field --case 4096" + o, "case 4096 is beyond the grid"},
+      {"field --case 5120" + o, "case 5120 is beyond the grid"},
       {"field --controllers aftc,pid" + o, "unknown controller 'pid'"},
       {"field paper/straight-weak" + o, "no field section"},
       {"field --set field.offsets=[1]" + o, "field section cannot be changed"},

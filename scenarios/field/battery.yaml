@@ -1,13 +1,15 @@
 # The field battery: ordinary missions a user would try, generated from the grid of the `field`
 # section below and run by `coxswain field` (docs/field.md: the grid, the starts, the durations,
 # the feasibility check and the success criterion). The rest of the file is the scenario every
-# case starts from; each case sets the vessel, the path, the start, the speed, the disturbance and
-# the duration as --set overrides, so `coxswain field --case N` reruns any case.
+# case starts from; each case sets the vessel, the path, the start, the speed, the disturbance,
+# the current, the weather and the duration as --set overrides, so `coxswain field --case N`
+# reruns any case.
 name: field-battery
 description: >-
   The field battery of docs/field.md, every vessel preset on straight lines, the paper's sine,
   circles and corner missions, starting on and off the path at every heading, at rest and
-  cruising, with and without disturbances, at half to twice the vessel's nominal speed.
+  cruising, with and without disturbances, currents and weather, at half to twice the vessel's
+  nominal speed.
 duration: 100             # s; each case sets its own (docs/field.md, "Starts and durations")
 control_period: 0.01      # s, as the paper's scenarios
 integrator:
@@ -28,18 +30,24 @@ field:
   # the 3-DOF models, Remark 1's deviation of the true plant from the nominal one (the paper's
   # "about 10 percent"); the Otter's is its 6 DOF, which the controllers do not model. Then the
   # sensor sets of the sensors axis (cycled): full-scale hulls with GNSS, the model-basin hulls
-  # with optical motion capture, each with the navigation filter's default (ekf).
+  # with optical motion capture, each with the navigation filter's default (ekf). Then the
+  # weather of the weather axis (cycled): calm and the breeze preset (a gentle breeze and its
+  # sea, scaled to the hull) for the hulls with wind and hull data; calm for the others
+  # (paper-usv has no length to scale a weather to, the CyberShip II presets no wind areas or
+  # hull data).
   vessels:
     - {preset: paper-usv, speed: 1.0, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1},  # the paper's u_d
-       sensors: [perfect, rtk-gnss-compass, gnss-compass]}
+       sensors: [perfect, rtk-gnss-compass, gnss-compass], weather: [calm, calm]}
     # (choice) 0.2 m/s: a model-basin speed of the 1.255 m model ship, linear damping only
     - {preset: cybership2-diagonal, speed: 0.2, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1},
-       sensors: [perfect, motion-capture, motion-capture-dropouts]}
+       sensors: [perfect, motion-capture, motion-capture-dropouts], weather: [calm, calm]}
     # the full model at its preset's nominal speed (docs/vessels.md)
     - {preset: cybership2, speed: 0.3, deviation: {k_u: 0.1, k_v: 0.1, k_r: 0.1},
-       sensors: [perfect, motion-capture, motion-capture-dropouts]}
+       sensors: [perfect, motion-capture, motion-capture-dropouts], weather: [calm, calm]}
     - {preset: otter, speed: 1.5,                 # its preset's nominal speed
-       sensors: [perfect, rtk-gnss-compass, gnss-compass]}
+       sensors: [perfect, rtk-gnss-compass, gnss-compass], weather: [calm, breeze]}
+    - {preset: wam-v, speed: 1.5,                 # its preset's nominal speed
+       sensors: [perfect, rtk-gnss-compass, gnss-compass], weather: [calm, breeze]}
   # Each path: a scenario path section (or a corner mission, generated), the distance sailed
   # along it (m), besides the way from the start to the path, before the judged tail, and the
   # path variable of the point the starts are placed from (start_theta, default 0).

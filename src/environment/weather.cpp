@@ -1,6 +1,7 @@
 #include "coxswain/environment/weather.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "coxswain/core/math.hpp"
@@ -42,6 +43,40 @@ Weather weather_for(const WeatherPreset& p, double length, double height) {
   w.waves.hs = 0.21 * u20 * u20 / kWaveGravity;
   w.waves.tp = 2.0 * kPi / (0.877 * kWaveGravity / u20);
   return w;
+}
+
+BodyForce mean_weather_load_bound(const WindSpec& wind, const WindLoad& load, const WaveSpec& waves,
+                                  const WaveHull& hull, double u) {
+  BodyForce bound;
+  if (!wind.active() && !waves.active()) return bound;
+  const AirVelocity air = air_velocity(wind.speed, wind.direction);
+  // Per wave component: a_i^2 T_i of each face at full incidence (the mean of Newman's F) and
+  // the direction it travels towards.
+  Sea sea;
+  if (waves.active() && hull.known()) sea = make_sea(waves);
+  const double half_rho_g = 0.5 * kSeaWaterDensity * kWaveGravity;
+  std::array<double, Sea::kMaxComponents> tx{}, ty{};
+  for (int i = 0; i < sea.count; ++i) {
+    const WaveComponent& w = sea.c[static_cast<std::size_t>(i)];
+    const double aa = w.amplitude * w.amplitude * half_rho_g * barrier_reflection(w.k * hull.draft);
+    tx[static_cast<std::size_t>(i)] = aa * hull.waterline_beam;
+    ty[static_cast<std::size_t>(i)] = aa * hull.waterline_length;
+  }
+  for (int deg = 0; deg < 360; ++deg) {
+    const double psi = deg * kPi / 180.0, c = std::cos(psi), s = std::sin(psi);
+    BodyForce f;
+    if (wind.speed > 0.0) f = wind_load_on(load, air, u, 0.0, c, s);
+    for (int i = 0; i < sea.count; ++i) {
+      const auto j = static_cast<std::size_t>(i);
+      const double cb = std::cos(sea.c[j].towards - psi), sb = std::sin(sea.c[j].towards - psi);
+      f.u += tx[j] * cb * std::abs(cb);
+      f.v += ty[j] * sb * std::abs(sb);
+    }
+    bound.u = std::max(bound.u, std::abs(f.u));
+    bound.v = std::max(bound.v, std::abs(f.v));
+    bound.r = std::max(bound.r, std::abs(f.r));
+  }
+  return bound;
 }
 
 WeatherAtVessel::WeatherAtVessel(const WindSpec& wind, const WindLoad& load, const WaveSpec& waves,

@@ -41,6 +41,17 @@ struct Weather {
 };
 Weather weather_for(const WeatherPreset& p, double length, double height);
 
+/// The largest mean load on each axis (|X|, |Y|, |N|: N, N, N m) that the mean wind (its gusts
+/// left out) and the sea's mean drift put on a vessel going ahead at u over ground (m/s, v = r
+/// = 0), over every heading psi (one-degree steps): the wind's load at the relative velocity of
+/// (u, 0) in the air of the wind's speed and direction (wind_load_on()), plus the time mean of
+/// Newman's drift of the sea's realization (make_sea(), seeded), per face
+/// sum_{cos b_i > 0} a_i^2 T_i cos^2 b_i - sum_{cos b_i < 0} ... (sin and L_wl in sway), b_i =
+/// chi_i - psi. Zero without wind and waves; `load` must describe the vessel when the wind is
+/// active, `hull` when the waves are (docs/field.md, "Feasibility").
+BodyForce mean_weather_load_bound(const WindSpec& wind, const WindLoad& load, const WaveSpec& waves,
+                                  const WaveHull& hull, double u);
+
 /// The wind and waves of one run at the vessel. Refreshed every `stride()` control periods
 /// (a refresh interval of at most 0.1 s, a twentieth of the sea's shortest component period and
 /// of the gusts' correlation time: at least one period): the gusts and the sea are advanced by

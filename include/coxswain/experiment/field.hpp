@@ -39,6 +39,10 @@ struct FieldVessel {
   /// The sensor sets it is measured with, one per value of the sensors axis: "perfect" (the
   /// truth, no sensors section) or a sensor preset, each with the navigation filter's default.
   std::vector<std::string> sensors = {"perfect"};
+  /// The weather it meets, one per value of the weather axis: a weather preset
+  /// (`environment.weather`, scaled to the vessel's length); "calm" for a vessel without the
+  /// length, wind or hull data the other presets need.
+  std::vector<std::string> weather = {"calm"};
   /// Factor on every length of the battery's missions for this vessel: the paths' geometry, the
   /// distances sailed, the start offsets (a model-basin hull sails a basin-sized mission).
   double path_scale = 1.0;
@@ -78,8 +82,8 @@ struct FieldDisturbance {
 };
 
 /// The axes of the grid, in the order of FieldCase::at. The first five form the full factorial
-/// (the last of them varies fastest); motion, speed, sensors and current are cycled over it
-/// (docs/field.md).
+/// (the last of them varies fastest); motion, speed, sensors, current and weather are cycled over
+/// it (docs/field.md).
 enum class FieldAxis : std::size_t {
   vessel,
   path,
@@ -89,13 +93,14 @@ enum class FieldAxis : std::size_t {
   motion,
   speed,
   sensors,
-  current
+  current,
+  weather
 };
-inline constexpr std::size_t kFieldAxes = 9;
+inline constexpr std::size_t kFieldAxes = 10;
 inline constexpr std::size_t kFieldFactorialAxes = 5;
 
 /// "vessel", "path", "offset", "heading", "disturbance", "motion", "speed", "sensors",
-/// "current".
+/// "current", "weather".
 const char* field_axis_name(FieldAxis axis);
 
 /// A battery, read and validated (read_field_spec()).
@@ -121,10 +126,11 @@ struct FieldSpec {
 
   /// The number of values on an axis.
   std::size_t axis_size(FieldAxis axis) const;
-  /// The text of value `i` of an axis, as the reports' axis lists show it (the sensors axis:
-  /// its presets over the vessels, "rtk-gnss-compass/motion-capture").
+  /// The text of value `i` of an axis, as the reports' axis lists show it (the sensors and
+  /// weather axes: their values over the vessels, "rtk-gnss-compass/motion-capture").
   std::string axis_value(FieldAxis axis, std::size_t i) const;
-  /// The value of a case on an axis, as runs.csv shows it (the sensors axis: the vessel's set).
+  /// The value of a case on an axis, as runs.csv shows it (the sensors and weather axes: the
+  /// vessel's own).
   std::string case_value(FieldAxis axis, const std::array<std::size_t, kFieldAxes>& at) const;
 };
 
@@ -141,7 +147,8 @@ std::uint64_t field_grid_size(const FieldSpec& spec);
 /// The value index on every axis of case `index` (< field_grid_size()): the factorial axes in
 /// mixed radix, the last varying fastest; motion and speed together cycle with the sum s of the
 /// factorial indices, k = s mod (motions x speeds), motion = k / speeds, speed = k % speeds; the
-/// sensors with s mod sensors, the current with the weighted sum sum_a (a + 1) i_a mod currents.
+/// sensors with s mod sensors, the current with the weighted sum sum_a (a + 1) i_a mod currents,
+/// the weather with sum_a (a + 1)^2 i_a mod weathers (a = 0 for the vessel).
 std::array<std::size_t, kFieldAxes> field_axis_indices(const FieldSpec& spec, std::uint64_t index);
 
 /// The cases of `--stride K`, in increasing order: every case whose hash h(i) (SplitMix64 of
@@ -158,8 +165,14 @@ struct FieldCase {
   VesselState start;                         ///< the initial state
   double kappa_max = 0.0;                    ///< largest |curvature| of the path sailed (1/m)
   double water_speed = 0.0;  ///< speed through the water of the steady state: u_d + largest V_c
+  /// The largest mean load of the case's weather on each axis (N, N, N m; zero in calm weather):
+  /// its mean wind and the sea's mean drift at water_speed, over every heading
+  /// (mean_weather_load_bound()).
+  BodyForce weather_load;
   std::vector<std::string> overrides;  ///< the case's keys, then spec.overrides
-  SteadyDemand demand;  ///< steady inputs at water_speed, turning at kappa_max u_d (feasibility)
+  /// Steady inputs at water_speed, turning at kappa_max u_d, with the disturbance's bound and
+  /// weather_load (feasibility).
+  SteadyDemand demand;
   std::vector<std::string> infeasible;  ///< why the case is not run; empty: feasible
   /// Whether the case passed the feasibility check (and so is run).
   bool feasible() const { return infeasible.empty(); }

@@ -9,6 +9,7 @@
 #include "../campaign/random.hpp"
 #include "coxswain/core/math.hpp"
 #include "coxswain/environment/disturbance.hpp"
+#include "coxswain/environment/weather.hpp"
 #include "coxswain/experiment/path_fit.hpp"
 #include "coxswain/experiment/run.hpp"
 #include "coxswain/path/path.hpp"
@@ -91,18 +92,21 @@ std::uint64_t field_grid_size(const FieldSpec& spec) {
 
 std::array<std::size_t, kFieldAxes> field_axis_indices(const FieldSpec& spec, std::uint64_t index) {
   std::array<std::size_t, kFieldAxes> at{};
-  std::uint64_t rest = index, sum = 0, weighted = 0;
+  std::uint64_t rest = index, sum = 0, weighted = 0, squares = 0;
   for (std::size_t a = kFieldFactorialAxes; a-- > 0;) {
     const std::uint64_t k = spec.axis_size(static_cast<FieldAxis>(a));
     at[a] = static_cast<std::size_t>(rest % k);
     rest /= k;
     sum += at[a];
     weighted += (a + 1) * at[a];
+    squares += (a + 1) * (a + 1) * at[a];
   }
   at[static_cast<std::size_t>(FieldAxis::sensors)] =
       static_cast<std::size_t>(sum % spec.axis_size(FieldAxis::sensors));
   at[static_cast<std::size_t>(FieldAxis::current)] =
       static_cast<std::size_t>(weighted % spec.axis_size(FieldAxis::current));
+  at[static_cast<std::size_t>(FieldAxis::weather)] =
+      static_cast<std::size_t>(squares % spec.axis_size(FieldAxis::weather));
   const std::uint64_t speeds = spec.speed_factors.size();
   const std::uint64_t cycle = (sum % (spec.motions.size() * speeds));
   at[static_cast<std::size_t>(FieldAxis::motion)] = static_cast<std::size_t>(cycle / speeds);
@@ -230,6 +234,17 @@ FieldCase FieldCaseBuilder::build(std::uint64_t index) const {
   const std::string cur =
       current_yaml(current, vessel.nominal_speed, wrap_to_pi(chi + kPi / 2.0), index + 1);
   if (!cur.empty()) c.overrides.push_back("environment.current=" + cur);
+  // The weather: a preset (none in calm weather), from across the path's tangent at the start
+  // point on its port side, so that the wind and the sea push the way the current flows; the
+  // gusts and the sea seeded with the case.
+  const std::string& weather = vessel.weather[at(FieldAxis::weather)];
+  if (weather != "calm") {
+    c.overrides.push_back("environment.weather=" + weather);
+    c.overrides.push_back("environment.wind.direction_deg=" +
+                          format_double(wrap_to_pi(chi - kPi / 2.0) / kDeg));
+    c.overrides.push_back("environment.wind.gusts.seed=" + std::to_string(index + 1));
+    c.overrides.push_back("environment.waves.seed=" + std::to_string(index + 1));
+  }
   c.overrides.insert(c.overrides.end(), spec_.overrides.begin(), spec_.overrides.end());
 
   const Scenario s = load_scenario_text(spec_.text, spec_.source, c.overrides);
@@ -250,7 +265,13 @@ FieldCase FieldCaseBuilder::build(std::uint64_t index) const {
   const CurrentSpec& cs = s.truth.current;
   const double v_c = cs.varying() ? cs.variation.speed_max : cs.mean.speed;
   c.water_speed = c.speed + v_c;
-  c.demand = plant_steady_demand(s, c.water_speed, c.kappa_max * c.speed / c.water_speed, bound);
+  // The weather's mean loads at that speed, at the heading where each is largest, added to the
+  // disturbance's bound as a constant load (docs/field.md, "Feasibility").
+  c.weather_load = mean_weather_load_bound(s.truth.wind, s.truth.wind_load, s.truth.waves,
+                                           s.truth.hull, c.water_speed);
+  const BodyForce load{bound.u + c.weather_load.u, bound.v + c.weather_load.v,
+                       bound.r + c.weather_load.r};
+  c.demand = plant_steady_demand(s, c.water_speed, c.kappa_max * c.speed / c.water_speed, load);
   c.infeasible = plant_steady_shortfalls(s, c.demand, spec_.feasibility);
   return c;
 }

@@ -33,6 +33,26 @@ struct Breakdown {
   std::function<std::size_t(const FieldCase&)> value_of;
 };
 
+/// A per-vessel axis (sensors, weather) by the value each vessel has: the sensors by the set
+/// each vessel is measured with (the model basins' apart), the weather by its preset.
+Breakdown per_vessel(const FieldSpec& spec, FieldAxis axis) {
+  Breakdown b;
+  b.name = field_axis_name(axis);
+  std::vector<std::vector<std::size_t>> value_of(spec.vessels.size());
+  for (std::size_t v = 0; v < spec.vessels.size(); ++v)
+    for (const auto& name :
+         axis == FieldAxis::sensors ? spec.vessels[v].sensors : spec.vessels[v].weather) {
+      auto it = std::find(b.values.begin(), b.values.end(), name);
+      if (it == b.values.end()) it = b.values.insert(b.values.end(), name);
+      value_of[v].push_back(static_cast<std::size_t>(it - b.values.begin()));
+    }
+  b.value_of = [value_of, axis](const FieldCase& c) {
+    return value_of[c.at[static_cast<std::size_t>(FieldAxis::vessel)]]
+                   [c.at[static_cast<std::size_t>(axis)]];
+  };
+  return b;
+}
+
 std::vector<Breakdown> breakdowns(const FieldSpec& spec) {
   std::vector<Breakdown> out;
   auto axis = [&](FieldAxis a) {
@@ -53,23 +73,10 @@ std::vector<Breakdown> breakdowns(const FieldSpec& spec) {
   types.value_of = [type_of_path](const FieldCase& c) {
     return type_of_path[c.at[static_cast<std::size_t>(FieldAxis::path)]];
   };
-  // The sensors by the set each vessel is measured with (the model basins' apart).
-  Breakdown sensors;
-  sensors.name = "sensors";
-  std::vector<std::vector<std::size_t>> set_of(spec.vessels.size());
-  for (std::size_t v = 0; v < spec.vessels.size(); ++v)
-    for (const auto& name : spec.vessels[v].sensors) {
-      auto it = std::find(sensors.values.begin(), sensors.values.end(), name);
-      if (it == sensors.values.end()) it = sensors.values.insert(sensors.values.end(), name);
-      set_of[v].push_back(static_cast<std::size_t>(it - sensors.values.begin()));
-    }
-  sensors.value_of = [set_of](const FieldCase& c) {
-    return set_of[c.at[static_cast<std::size_t>(FieldAxis::vessel)]]
-                 [c.at[static_cast<std::size_t>(FieldAxis::sensors)]];
-  };
   out.push_back(axis(FieldAxis::vessel));
-  out.push_back(std::move(sensors));
+  out.push_back(per_vessel(spec, FieldAxis::sensors));
   out.push_back(axis(FieldAxis::current));
+  out.push_back(per_vessel(spec, FieldAxis::weather));
   out.push_back(std::move(types));
   for (FieldAxis a : {FieldAxis::path, FieldAxis::offset, FieldAxis::disturbance,
                       FieldAxis::heading, FieldAxis::motion, FieldAxis::speed})
@@ -178,7 +185,7 @@ std::string case_text(const FieldSpec& spec, const FieldCase& c) {
   return v(FieldAxis::vessel) + ", " + v(FieldAxis::path) + ", " + v(FieldAxis::offset) + " m, " +
          v(FieldAxis::heading) + " deg, " + v(FieldAxis::disturbance) + ", " +
          v(FieldAxis::motion) + ", " + v(FieldAxis::speed) + "x, " + v(FieldAxis::sensors) +
-         ", current " + v(FieldAxis::current);
+         ", current " + v(FieldAxis::current) + ", weather " + v(FieldAxis::weather);
 }
 
 std::string join(const std::vector<std::string>& v, const char* sep) {
@@ -267,13 +274,15 @@ void field_report(FieldResult& r) {
                    {"max_activity", r.criteria.max_activity},
                    {"tail_fraction", kFieldTailFraction}};
   j["feasibility"] = {{"thrust_fraction", spec.feasibility.thrust_fraction}};
-  // Each axis's values as runs.csv and `by` name them (the sensors: every set of every vessel).
+  // Each axis's values as runs.csv and `by` name them (the sensors and the weather: every value
+  // of every vessel).
   ordered_json axes;
   for (std::size_t a = 0; a < kFieldAxes; ++a) {
     ordered_json values = ordered_json::array();
-    if (static_cast<FieldAxis>(a) == FieldAxis::sensors) {
+    const auto axis = static_cast<FieldAxis>(a);
+    if (axis == FieldAxis::sensors || axis == FieldAxis::weather) {
       for (const auto& b : bds)
-        if (b.name == "sensors")
+        if (b.name == field_axis_name(axis))
           for (const auto& v : b.values) values.push_back(v);
     } else {
       for (std::size_t i = 0; i < spec.axis_size(static_cast<FieldAxis>(a)); ++i)
@@ -392,7 +401,8 @@ void field_report(FieldResult& r) {
   for (std::size_t k = 0; k < groups.size(); ++k) {
     md << "\n## Failed cases: " << r.labels[k] << " (" << groups[k].failed.size() << ")\n\n";
     if (groups[k].failed.empty()) continue;
-    md << "| case | vessel, path, offset, heading, disturbance, motion, speed, sensors, current "
+    md << "| case | vessel, path, offset, heading, disturbance, motion, speed, sensors, current, "
+          "weather "
           "| failed | rerun |\n"
           "|---|---|---|---|\n";
     for (const FieldRun* run : groups[k].failed)
@@ -402,7 +412,8 @@ void field_report(FieldResult& r) {
   }
   md << "\n## Infeasible cases (" << (r.cases.size() - feasible) << ")\n\n";
   if (feasible < r.cases.size()) {
-    md << "| case | vessel, path, offset, heading, disturbance, motion, speed, sensors, current "
+    md << "| case | vessel, path, offset, heading, disturbance, motion, speed, sensors, current, "
+          "weather "
           "| why |\n"
           "|---|---|---|\n";
     for (const auto& c : r.cases)

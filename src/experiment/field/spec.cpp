@@ -10,6 +10,7 @@
 #include "../campaign/random.hpp"
 #include "coxswain/core/math.hpp"
 #include "coxswain/environment/disturbance.hpp"
+#include "coxswain/environment/weather.hpp"
 #include "coxswain/experiment/field.hpp"
 #include "coxswain/experiment/run.hpp"
 #include "coxswain/sensor/sensor_config.hpp"
@@ -100,6 +101,37 @@ void read_list(MapReader& f, const char* key, const std::string& what, const std
   }
 }
 
+/// A vessel's weather list: weather presets, one per value of the axis; a preset other than
+/// calm at most once (calm may repeat: a vessel that meets no other weather).
+void read_vessel_weather(const YAML::Node& list, const std::string& path, FieldVessel& vessel,
+                         ReadContext& ctx) {
+  vessel.weather.clear();
+  if (!non_empty_list(list, path, "weather presets (environment.weather)", ctx)) return;
+  std::vector<std::string> names;
+  std::string all;
+  for (const auto& w : weather_presets()) {
+    names.emplace_back(w.name);
+    all += (all.empty() ? "" : ", ") + std::string(w.name);
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string name = list[i].IsScalar() ? list[i].Scalar() : "";
+    const std::string ip = path + "." + std::to_string(i);
+    if (!find_weather_preset(name)) {
+      std::string msg =
+          "found " + describe_node(list[i]) + ", expected a weather preset (" + all + ")";
+      const std::string near = closest_match(name, names);
+      if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+      ctx.error(list[i], ip, msg);
+      vessel.weather.push_back(name);  // counted: the axis's size is not wrong as well
+    } else if (name != "calm" && std::find(vessel.weather.begin(), vessel.weather.end(), name) !=
+                                     vessel.weather.end()) {
+      ctx.error(list[i], ip, "the weather '" + name + "' is listed twice");
+    } else {
+      vessel.weather.push_back(name);
+    }
+  }
+}
+
 void read_vessels(MapReader& f, FieldSpec& spec) {
   ReadContext& ctx = f.context();
   std::vector<std::string> presets;
@@ -162,7 +194,12 @@ void read_vessels(MapReader& f, FieldSpec& spec) {
               }
             }
         }
+        if (v.has("weather")) read_vessel_weather(v.node("weather"), kp + ".weather", vessel, ctx);
         v.finish();
+        if (!spec.vessels.empty() && vessel.weather.size() != spec.vessels.front().weather.size())
+          ctx.error(v.key_node("weather").IsDefined() ? v.node("weather") : e, kp + ".weather",
+                    "expected " + std::to_string(spec.vessels.front().weather.size()) +
+                        " weathers, as the first vessel (one per value of the axis)");
         if (!spec.vessels.empty() && vessel.sensors.size() != spec.vessels.front().sensors.size())
           ctx.error(v.key_node("sensors").IsDefined() ? v.node("sensors") : e, kp + ".sensors",
                     "expected " + std::to_string(spec.vessels.front().sensors.size()) +
@@ -387,12 +424,43 @@ void check_paths(const FieldSpec& spec, const std::vector<YAML::Node>& nodes,
   }
 }
 
+/// Checks each vessel's weather other than calm with the loader (the vessel and the weather as
+/// overrides on the battery's scenario: the weather presets need the vessel's length, wind and
+/// hull data), reporting its problems at the vessel's weather entry.
+void check_weather(const FieldSpec& spec, const YAML::Node& vessels,
+                   std::vector<InputIssue>& issues, const std::atomic<bool>* stop) {
+  for (std::size_t v = 0; v < spec.vessels.size(); ++v)
+    for (std::size_t w = 0; w < spec.vessels[v].weather.size(); ++w) {
+      const std::string& name = spec.vessels[v].weather[w];
+      if (name == "calm") continue;
+      if (stop && stop->load()) throw RunStopped();
+      std::vector<std::string> ov = {"vessel.preset=" + spec.vessels[v].preset,
+                                     "environment.weather=" + name};
+      ov.insert(ov.end(), spec.overrides.begin(), spec.overrides.end());
+      try {
+        (void)load_scenario_text(spec.text, spec.source, ov);
+      } catch (const ScenarioError& e) {
+        for (const InputIssue& is : e.issues()) {
+          InputIssue mapped;
+          mapped.file = spec.source;
+          mapped.key_path = "field.vessels." + std::to_string(v) + ".weather." + std::to_string(w);
+          std::string msg = is.message;
+          const auto from = msg.find(" (from --set ");
+          if (from != std::string::npos) msg.erase(from, msg.find(')', from) + 1 - from);
+          mapped.message = spec.vessels[v].preset + " in " + name + " weather: " + msg;
+          locate(mapped, vessels[v]["weather"][w]);
+          issues.push_back(std::move(mapped));
+        }
+      }
+    }
+}
+
 }  // namespace
 
 const char* field_axis_name(FieldAxis axis) {
-  static const char* const names[kFieldAxes] = {"vessel",  "path",        "offset",
-                                                "heading", "disturbance", "motion",
-                                                "speed",   "sensors",     "current"};
+  static const char* const names[kFieldAxes] = {"vessel",      "path",   "offset", "heading",
+                                                "disturbance", "motion", "speed",  "sensors",
+                                                "current",     "weather"};
   return names[static_cast<std::size_t>(axis)];
 }
 
@@ -402,7 +470,7 @@ std::size_t FieldSpec::axis_size(FieldAxis axis) const {
       offsets.size(),       headings_deg.size(),
       disturbances.size(),  motions.size(),
       speed_factors.size(), vessels.empty() ? 0 : vessels.front().sensors.size(),
-      currents.size()};
+      currents.size(),      vessels.empty() ? 0 : vessels.front().weather.size()};
   return sizes[static_cast<std::size_t>(axis)];
 }
 
@@ -422,11 +490,13 @@ std::string FieldSpec::axis_value(FieldAxis axis, std::size_t i) const {
       return motions[i];
     case FieldAxis::speed:
       return format_double(speed_factors[i]);
-    case FieldAxis::sensors: {
+    case FieldAxis::sensors:
+    case FieldAxis::weather: {
       std::vector<std::string> names;
-      for (const auto& v : vessels)
-        if (std::find(names.begin(), names.end(), v.sensors[i]) == names.end())
-          names.push_back(v.sensors[i]);
+      for (const auto& v : vessels) {
+        const std::string& n = axis == FieldAxis::sensors ? v.sensors[i] : v.weather[i];
+        if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+      }
       std::string out;
       for (const auto& n : names) out += (out.empty() ? "" : "/") + n;
       return out;
@@ -439,9 +509,9 @@ std::string FieldSpec::axis_value(FieldAxis axis, std::size_t i) const {
 
 std::string FieldSpec::case_value(FieldAxis axis,
                                   const std::array<std::size_t, kFieldAxes>& at) const {
-  if (axis == FieldAxis::sensors)
-    return vessels[at[static_cast<std::size_t>(FieldAxis::vessel)]]
-        .sensors[at[static_cast<std::size_t>(FieldAxis::sensors)]];
+  const FieldVessel& vessel = vessels[at[static_cast<std::size_t>(FieldAxis::vessel)]];
+  if (axis == FieldAxis::sensors) return vessel.sensors[at[static_cast<std::size_t>(axis)]];
+  if (axis == FieldAxis::weather) return vessel.weather[at[static_cast<std::size_t>(axis)]];
   return axis_value(axis, at[static_cast<std::size_t>(axis)]);
 }
 
@@ -507,6 +577,7 @@ FieldSpec read_field_spec(const std::string& battery, const std::vector<std::str
   f.finish();
   if (ctx.issues.empty()) scale_paths(spec, section["vessels"], ctx);
   if (ctx.issues.empty()) check_paths(spec, path_nodes, ctx.issues, stop);
+  if (ctx.issues.empty()) check_weather(spec, section["vessels"], ctx.issues, stop);
   if (!ctx.issues.empty()) throw ScenarioError(std::move(ctx.issues));
   return spec;
 }
