@@ -12,6 +12,7 @@
 #include "cli_helpers.hpp"
 #include "coxswain/control/aftc/rules.hpp"
 #include "coxswain/core/math.hpp"
+#include "coxswain/environment/weather.hpp"
 #include "coxswain/experiment/field.hpp"
 #include "coxswain/experiment/output.hpp"
 #include "coxswain/experiment/run.hpp"
@@ -341,6 +342,61 @@ TEST(FieldCases, SensorsAreTheVesselsSetAndTheCurrentIsScaledAndAcrossTheStartTa
     }
   }
   EXPECT_EQ(seen.size(), 5u * 3u);  // five sensor sets over the vessels, three currents
+}
+
+TEST(FieldCases, WeatherIsTheVesselsPresetFromThePortBeamAndItsMeanLoadsAreInTheDemand) {
+  const FieldSpec& s = shipped();
+  std::set<std::pair<std::string, std::string>> seen;  // (vessel, weather) met
+  for (std::uint64_t i = 0; i < field_grid_size(s); i += 37) {
+    const FieldCase c = field_case(s, i);
+    const Scenario sc = field_case_scenario(s, c);
+    SCOPED_TRACE("case " + std::to_string(i));
+    const FieldVessel& v = s.vessels[at(c.at, FieldAxis::vessel)];
+    const std::string& weather = v.weather[at(c.at, FieldAxis::weather)];
+    EXPECT_EQ(s.case_value(FieldAxis::weather, c.at), weather);
+    seen.insert({v.preset, weather});
+    if (weather == "calm") {
+      // No weather key: the run of a calm case is the run without weather.
+      EXPECT_EQ(sc.weather_preset, "");
+      EXPECT_FALSE(sc.truth.wind.active() || sc.truth.waves.active());
+      EXPECT_EQ(c.weather_load.u, 0.0);
+      EXPECT_EQ(c.weather_load.v, 0.0);
+      EXPECT_EQ(c.weather_load.r, 0.0);
+      continue;
+    }
+    // The preset, the wind and the sea from the port side of the path's tangent at the start
+    // point (blowing the way the current flows), the gusts and the sea seeded with the case.
+    EXPECT_EQ(sc.weather_preset, weather);
+    const Weather w =
+        weather_for(*find_weather_preset(weather), sc.vessel.length, sc.vessel.wind.height);
+    EXPECT_DOUBLE_EQ(sc.truth.wind.speed, w.wind.speed);
+    EXPECT_DOUBLE_EQ(sc.truth.waves.hs, w.waves.hs);
+    const PathPoint p0 =
+        evaluate(sc.path, v.path_scale * s.paths[at(c.at, FieldAxis::path)].start_theta);
+    EXPECT_NEAR(wrap_to_pi(sc.truth.wind.direction - std::atan2(p0.dy, p0.dx) + kPi / 2), 0.0,
+                1e-9);
+    EXPECT_EQ(sc.truth.waves.direction, sc.truth.wind.direction);
+    EXPECT_EQ(sc.truth.wind.gusts.seed, i + 1);
+    EXPECT_EQ(sc.truth.waves.seed, i + 1);
+    // The feasibility's demand: the steady turn's inputs, the disturbance's bound and the
+    // weather's largest mean loads at the speed through the water.
+    const BodyForce mean = mean_weather_load_bound(sc.truth.wind, sc.truth.wind_load,
+                                                   sc.truth.waves, sc.truth.hull, c.water_speed);
+    EXPECT_EQ(c.weather_load.u, mean.u);
+    EXPECT_EQ(c.weather_load.v, mean.v);
+    EXPECT_EQ(c.weather_load.r, mean.r);
+    EXPECT_GT(mean.u, 0.0);
+    EXPECT_DOUBLE_EQ(c.demand.tau_u, c.demand.turn.tau_u + sc.truth.disturbance.u.bound() + mean.u);
+    EXPECT_DOUBLE_EQ(c.demand.tau_r,
+                     std::abs(c.demand.turn.tau_r) + sc.truth.disturbance.r.bound() + mean.r);
+  }
+  EXPECT_EQ(seen, (std::set<std::pair<std::string, std::string>>{{"paper-usv", "calm"},
+                                                                 {"cybership2-diagonal", "calm"},
+                                                                 {"cybership2", "calm"},
+                                                                 {"otter", "calm"},
+                                                                 {"otter", "breeze"},
+                                                                 {"wam-v", "calm"},
+                                                                 {"wam-v", "breeze"}}));
 }
 
 TEST(FieldCases, DurationIsDistanceOverSpeedPlusMarginOverTheUnjudgedShare) {
@@ -814,7 +870,7 @@ std::uint64_t expect_success(const FieldResult& r, Keep&& keep) {
 
 }  // namespace
 
-TEST(FieldRun, AftcSucceedsOnTheReducedBatterysCasesWithPerfectSensorsInStillWater) {
+TEST(FieldRun, AftcSucceedsOnTheReducedBatterysCasesWithPerfectSensorsInStillWaterAndCalmWeather) {
   // The shipped battery at --stride 24 (every value of every axis): every feasible case with
   // perfect sensors and no current succeeds, the full CyberShip II under the paper's strong
   // disturbance included. Its sway force of 2 sin(0.05 t) (scaled) acts above the course's
@@ -828,12 +884,15 @@ TEST(FieldRun, AftcSucceedsOnTheReducedBatterysCasesWithPerfectSensorsInStillWat
   EXPECT_GE(feasible, 60u);
   const auto still = [&](const FieldCase& c) {
     return r.spec.case_value(FieldAxis::sensors, c.at) == "perfect" &&
-           r.spec.currents[c.at[std::size_t(FieldAxis::current)]].speed_fraction == 0.0;
+           r.spec.currents[c.at[std::size_t(FieldAxis::current)]].speed_fraction == 0.0 &&
+           r.spec.case_value(FieldAxis::weather, c.at) == "calm";
   };
   EXPECT_GE(expect_success(r, still), 10u);
 }
 
-TEST(FieldRun, AftcSucceedsOnPaperUsvAndTheDiagonalCyberShipEverywhereAndOnTheOtterInStillWater) {
+TEST(
+    FieldRun,
+    AftcSucceedsOnPaperUsvAndTheDiagonalCyberShipEverywhereAndOnTheOtterInStillWaterAndCalmWeather) {
   // With noisy sensors the robust profile's noise rules (docs/equations.md, "Noise filter",
   // "Sideslip filter", "Command filter") hold the tail bound and both activity bounds: every
   // feasible case of the reduced battery succeeds on paper-usv (perfect, RTK, GNSS) and on the
@@ -848,9 +907,42 @@ TEST(FieldRun, AftcSucceedsOnPaperUsvAndTheDiagonalCyberShipEverywhereAndOnTheOt
     const std::string vessel = r.spec.case_value(FieldAxis::vessel, c.at);
     if (vessel == "paper-usv" || vessel == "cybership2-diagonal") return true;
     return vessel == "otter" && r.spec.case_value(FieldAxis::sensors, c.at) != "perfect" &&
-           r.spec.currents[c.at[std::size_t(FieldAxis::current)]].speed_fraction == 0.0;
+           r.spec.currents[c.at[std::size_t(FieldAxis::current)]].speed_fraction == 0.0 &&
+           r.spec.case_value(FieldAxis::weather, c.at) == "calm";
   };
   EXPECT_GE(expect_success(r, kept), 70u);
+}
+
+TEST(FieldRun, AftcSucceedsOnTheWamvInCalmWeatherAtHalfItsNominalSpeed) {
+  // The WAM-V at 0.75 m/s in calm weather: every feasible case of the reduced battery succeeds,
+  // with every sensor set and in every current. Not at its nominal 1.5 m/s in a current (tail
+  // RMS 0.16-0.31 m in the reduced battery), nor in the breeze (below).
+  const FieldResult& r = reduced_aftc();
+  ASSERT_TRUE(r.complete);
+  const auto kept = [&](const FieldCase& c) {
+    return r.spec.case_value(FieldAxis::vessel, c.at) == "wam-v" &&
+           r.spec.case_value(FieldAxis::weather, c.at) == "calm" &&
+           r.spec.speed_factors[c.at[std::size_t(FieldAxis::speed)]] == 0.5;
+  };
+  EXPECT_GE(expect_success(r, kept), 5u);
+}
+
+TEST(FieldRun, AftcHoldsTheWamvInTheBreezesWindWithoutItsSea) {
+  // Case 4776 (the WAM-V on the 90-degree corner at half speed in the constant current, perfect
+  // sensors, the breeze): with the breeze's wind and gusts and no sea (H_s = 0) robust AFTC
+  // succeeds; what it does not hold is the sea, whose first-order motion is in every
+  // measurement (docs/field.md, "Results of the shipped build").
+  const FieldSpec& s = shipped();
+  const FieldCase c = field_case(s, 4776);
+  ASSERT_EQ(s.case_value(FieldAxis::vessel, c.at), "wam-v");
+  ASSERT_EQ(s.case_value(FieldAxis::weather, c.at), "breeze");
+  const Scenario sc = field_case_scenario(s, c);
+  ASSERT_TRUE(sc.truth.wind.active() && sc.truth.wind.gusts.active() && sc.truth.waves.active());
+  std::vector<std::string> wind_alone = c.overrides;
+  wind_alone.push_back("environment.waves.hs=0");
+  const EvaluationRow row = evaluate_variant({kDefaultFieldBattery, "", wind_alone, "aftc"});
+  ASSERT_EQ(row.status, EvaluationStatus::ok);
+  EXPECT_EQ(field_failures(row, {}, "perfect"), std::vector<std::string>{});
 }
 
 namespace {

@@ -424,6 +424,46 @@ TEST(Waves, MeanDriftIsNewmansSumAndFirstOrderMotionTheOrbitalDisplacement) {
   EXPECT_NEAR(p45 / n, var, 0.02 * var);
 }
 
+TEST(MeanWeatherLoadBound, IsTheWindsLargestLoadPerAxisAndTheHeadAndBeamSeasMeanDrift) {
+  // The WAM-V's areas model (X = -kx V u, Y = -ky V v, N = -kn u v relative to the air): at
+  // rest in a 3 m/s wind the largest loads over the headings are kx V^2 (head wind), ky V^2
+  // (beam wind) and kn V^2 / 2 (at 45 degrees); going ahead at 1.5 m/s the surge load's is
+  // kx (u + V)^2 (head wind).
+  const VesselPreset p = *find_vessel_preset("wam-v");
+  const WindLoad load = make_wind_load(p.wind, p.length);
+  WindSpec wind;
+  wind.speed = 3.0;
+  const WaveSpec none;
+  const BodyForce rest = mean_weather_load_bound(wind, load, none, p.hull, 0.0);
+  EXPECT_NEAR(rest.u, load.kx * 9.0, 1e-12);
+  EXPECT_NEAR(rest.v, load.ky * 9.0, 1e-12);
+  EXPECT_NEAR(rest.r, load.kn * 9.0 / 2.0, 1e-12);
+  EXPECT_NEAR(mean_weather_load_bound(wind, load, none, p.hull, 1.5).u, load.kx * 4.5 * 4.5, 1e-12);
+  // A long-crested sea from the north alone: the mean of Newman's drift, sum a_i^2 T_i, on the
+  // breadth B_wl heading into it and on the length L_wl across it; no yaw.
+  WaveSpec w;
+  w.hs = 0.5;
+  w.tp = 3.5;
+  w.spreading = "none";
+  const Sea sea = make_sea(w);
+  double sum = 0.0;
+  for (int i = 0; i < sea.count; ++i) {
+    const auto& c = sea.c[static_cast<std::size_t>(i)];
+    sum += c.amplitude * c.amplitude * 0.5 * kSeaWaterDensity * kWaveGravity *
+           barrier_reflection(c.k * p.hull.draft);
+  }
+  const BodyForce drift = mean_weather_load_bound(WindSpec{}, load, w, p.hull, 1.0);
+  EXPECT_GT(sum, 0.0);
+  EXPECT_NEAR(drift.u, sum * p.hull.waterline_beam, 1e-12 * sum * p.hull.waterline_beam);
+  EXPECT_NEAR(drift.v, sum * p.hull.waterline_length, 1e-12 * sum * p.hull.waterline_length);
+  EXPECT_EQ(drift.r, 0.0);
+  // Calm: nothing.
+  const BodyForce calm = mean_weather_load_bound(WindSpec{}, load, none, p.hull, 1.0);
+  EXPECT_EQ(calm.u, 0.0);
+  EXPECT_EQ(calm.v, 0.0);
+  EXPECT_EQ(calm.r, 0.0);
+}
+
 // --------------------------------------------------------------------------- weather presets
 
 TEST(WeatherPresets, FroudeScaledToTheVesselAndFullyDevelopedSeas) {
