@@ -80,6 +80,25 @@ std::vector<std::string> path_names(const FieldSpec& s) {
   return n;
 }
 
+/// f(i, case, its scenario, its vessel) for every 37th case of the shipped grid, each traced.
+template <class F>
+void for_sampled_cases(F&& f) {
+  const FieldSpec& s = shipped();
+  for (std::uint64_t i = 0; i < field_grid_size(s); i += 37) {
+    SCOPED_TRACE("case " + std::to_string(i));
+    const FieldCase c = field_case(s, i);
+    const Scenario sc = field_case_scenario(s, c);
+    f(i, c, sc, s.vessels[at(c.at, FieldAxis::vessel)]);
+  }
+}
+
+/// The direction of the path's tangent at the case's start point (rad).
+double start_tangent(const FieldCase& c, const Scenario& sc, const FieldVessel& v) {
+  const PathPoint p0 =
+      evaluate(sc.path, v.path_scale * shipped().paths[at(c.at, FieldAxis::path)].start_theta);
+  return std::atan2(p0.dy, p0.dx);
+}
+
 }  // namespace
 
 // ================================================================== the grid
@@ -307,11 +326,8 @@ TEST(FieldCases, StartLiesAtTheOffsetAndHeadingFromThePathStart) {
 TEST(FieldCases, SensorsAreTheVesselsSetAndTheCurrentIsScaledAndAcrossTheStartTangent) {
   const FieldSpec& s = shipped();
   std::set<std::pair<std::string, std::string>> seen;  // (sensors, current) met
-  for (std::uint64_t i = 0; i < field_grid_size(s); i += 37) {
-    const FieldCase c = field_case(s, i);
-    const Scenario sc = field_case_scenario(s, c);
-    SCOPED_TRACE("case " + std::to_string(i));
-    const FieldVessel& v = s.vessels[at(c.at, FieldAxis::vessel)];
+  for_sampled_cases([&](std::uint64_t, const FieldCase& c, const Scenario& sc,
+                        const FieldVessel& v) {
     const std::string& sensors = v.sensors[at(c.at, FieldAxis::sensors)];
     const FieldCurrent& cur = s.currents[at(c.at, FieldAxis::current)];
     seen.insert({sensors, cur.name});
@@ -328,9 +344,7 @@ TEST(FieldCases, SensorsAreTheVesselsSetAndTheCurrentIsScaledAndAcrossTheStartTa
     EXPECT_DOUBLE_EQ(cs.mean.speed, cur.speed_fraction * v.nominal_speed);
     EXPECT_EQ(cs.varying(), cur.time_constant > 0.0);
     if (cs.active()) {
-      const PathPoint p0 =
-          evaluate(sc.path, v.path_scale * s.paths[at(c.at, FieldAxis::path)].start_theta);
-      EXPECT_NEAR(wrap_to_pi(cs.mean.direction - std::atan2(p0.dy, p0.dx) - kPi / 2), 0.0, 1e-9);
+      EXPECT_NEAR(wrap_to_pi(cs.mean.direction - start_tangent(c, sc, v) - kPi / 2), 0.0, 1e-9);
     }
     if (cs.varying()) {
       EXPECT_DOUBLE_EQ(cs.variation.speed_std, cur.speed_std_fraction * v.nominal_speed);
@@ -340,18 +354,15 @@ TEST(FieldCases, SensorsAreTheVesselsSetAndTheCurrentIsScaledAndAcrossTheStartTa
     } else {
       EXPECT_DOUBLE_EQ(c.water_speed, c.speed + cs.mean.speed);
     }
-  }
+  });
   EXPECT_EQ(seen.size(), 5u * 3u);  // five sensor sets over the vessels, three currents
 }
 
 TEST(FieldCases, WeatherIsTheVesselsPresetFromThePortBeamAndItsMeanLoadsAreInTheDemand) {
   const FieldSpec& s = shipped();
   std::set<std::pair<std::string, std::string>> seen;  // (vessel, weather) met
-  for (std::uint64_t i = 0; i < field_grid_size(s); i += 37) {
-    const FieldCase c = field_case(s, i);
-    const Scenario sc = field_case_scenario(s, c);
-    SCOPED_TRACE("case " + std::to_string(i));
-    const FieldVessel& v = s.vessels[at(c.at, FieldAxis::vessel)];
+  for_sampled_cases([&](std::uint64_t i, const FieldCase& c, const Scenario& sc,
+                        const FieldVessel& v) {
     const std::string& weather = v.weather[at(c.at, FieldAxis::weather)];
     EXPECT_EQ(s.case_value(FieldAxis::weather, c.at), weather);
     seen.insert({v.preset, weather});
@@ -362,7 +373,7 @@ TEST(FieldCases, WeatherIsTheVesselsPresetFromThePortBeamAndItsMeanLoadsAreInThe
       EXPECT_EQ(c.weather_load.u, 0.0);
       EXPECT_EQ(c.weather_load.v, 0.0);
       EXPECT_EQ(c.weather_load.r, 0.0);
-      continue;
+      return;
     }
     // The preset, the wind and the sea from the port side of the path's tangent at the start
     // point (blowing the way the current flows), the gusts and the sea seeded with the case.
@@ -371,10 +382,7 @@ TEST(FieldCases, WeatherIsTheVesselsPresetFromThePortBeamAndItsMeanLoadsAreInThe
         weather_for(*find_weather_preset(weather), sc.vessel.length, sc.vessel.wind.height);
     EXPECT_DOUBLE_EQ(sc.truth.wind.speed, w.wind.speed);
     EXPECT_DOUBLE_EQ(sc.truth.waves.hs, w.waves.hs);
-    const PathPoint p0 =
-        evaluate(sc.path, v.path_scale * s.paths[at(c.at, FieldAxis::path)].start_theta);
-    EXPECT_NEAR(wrap_to_pi(sc.truth.wind.direction - std::atan2(p0.dy, p0.dx) + kPi / 2), 0.0,
-                1e-9);
+    EXPECT_NEAR(wrap_to_pi(sc.truth.wind.direction - start_tangent(c, sc, v) + kPi / 2), 0.0, 1e-9);
     EXPECT_EQ(sc.truth.waves.direction, sc.truth.wind.direction);
     EXPECT_EQ(sc.truth.wind.gusts.seed, i + 1);
     EXPECT_EQ(sc.truth.waves.seed, i + 1);
@@ -389,7 +397,7 @@ TEST(FieldCases, WeatherIsTheVesselsPresetFromThePortBeamAndItsMeanLoadsAreInThe
     EXPECT_DOUBLE_EQ(c.demand.tau_u, c.demand.turn.tau_u + sc.truth.disturbance.u.bound() + mean.u);
     EXPECT_DOUBLE_EQ(c.demand.tau_r,
                      std::abs(c.demand.turn.tau_r) + sc.truth.disturbance.r.bound() + mean.r);
-  }
+  });
   EXPECT_EQ(seen, (std::set<std::pair<std::string, std::string>>{{"paper-usv", "calm"},
                                                                  {"cybership2-diagonal", "calm"},
                                                                  {"cybership2", "calm"},
